@@ -1,0 +1,17 @@
+// gdrag: git-style subcommands, one per NAME_command.cpp (see command_registry.hpp).
+#include <CLI/CLI.hpp>
+
+#include "gdrag/cli/command_registry.hpp"
+#include "gdrag/core/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"gdrag: projectile impacts into granular media at any gravity.\n"
+               "Simulate (DEM), process experiments (IMU, camera) and fit drag laws in one tool.",
+               "gdrag"};
+  app.set_version_flag("--version", std::string("gdrag ") + gdrag::kVersion);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  gdrag::cli::add_all_commands(app);
+  CLI11_PARSE(app, argc, argv);
+  return 0;
+}

@@ -1,0 +1,3 @@
+gdrag_add_part(core
+  SOURCES error.cpp
+  DEPENDS Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)

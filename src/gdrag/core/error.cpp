@@ -1,0 +1,1 @@
+#include "gdrag/core/error.hpp"

@@ -1,0 +1,24 @@
+#include "gdrag/io/json_file.hpp"
+
+#include <fstream>
+
+#include "gdrag/core/error.hpp"
+#include "gdrag/io/atomic_file.hpp"
+
+namespace gdrag::io {
+
+void write_json(const std::filesystem::path& file, const Json& value) {
+  write_file_atomically(file, [&](std::ostream& out) { out << value.dump(2) << '\n'; });
+}
+
+Json read_json(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) fail("cannot open '{}': no such file or not readable", file.string());
+  try {
+    return Json::parse(in);
+  } catch (const nlohmann::json::parse_error& error) {
+    fail("{}: not valid JSON ({})", file.string(), error.what());
+  }
+}
+
+}  // namespace gdrag::io

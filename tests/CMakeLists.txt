@@ -1,0 +1,6 @@
+# One test executable per part; folders mirror src/gdrag.
+foreach(part core io dem scenario analysis cg imu vision cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
