@@ -59,12 +59,15 @@ inline CommandResult run_gdrag(const std::string& args) {
   if (pipe == nullptr) return result;
   std::array<char, 4096> buffer{};
   std::size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
 }
 
-inline std::filesystem::path source_dir() { return GDRAG_SOURCE_DIR; }
+inline std::filesystem::path source_dir() {
+  return GDRAG_SOURCE_DIR;
+}
 
 }  // namespace gdrag::test

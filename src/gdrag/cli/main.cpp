@@ -5,9 +5,10 @@
 #include "gdrag/core/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"gdrag: projectile impacts into granular media at any gravity.\n"
-               "Simulate (DEM), process experiments (IMU, camera) and fit drag laws in one tool.",
-               "gdrag"};
+  CLI::App app{
+      "gdrag: projectile impacts into granular media at any gravity.\n"
+      "Simulate (DEM), process experiments (IMU, camera) and fit drag laws in one tool.",
+      "gdrag"};
   app.set_version_flag("--version", std::string("gdrag ") + gdrag::kVersion);
   app.require_subcommand(1);
   app.fallthrough(false);

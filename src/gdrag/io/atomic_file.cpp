@@ -31,7 +31,8 @@ void AtomicOutputFile::commit() {
   if (!ok) fail("writing '{}' failed (disk full?)", target_.string());
   std::error_code error;
   std::filesystem::rename(temporary_, target_, error);
-  if (error) fail("cannot move the finished '{}' into place: {}", target_.string(), error.message());
+  if (error)
+    fail("cannot move the finished '{}' into place: {}", target_.string(), error.message());
   committed_ = true;
 }
 

@@ -18,7 +18,9 @@ void ConfigTable::fail_at(const std::string& key, const std::string& what) const
   fail("{}: '{}': {}", file_, path_of(key), what);
 }
 
-bool ConfigTable::has(const std::string& key) const { return table_.contains(key); }
+bool ConfigTable::has(const std::string& key) const {
+  return table_.contains(key);
+}
 
 const toml::node& ConfigTable::required(const std::string& key, const char* expected) const {
   const toml::node* node = table_.get(key);

@@ -11,8 +11,10 @@ namespace gdrag::io {
 namespace {
 
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -64,8 +66,8 @@ CsvTable CsvTable::parse(std::string_view text, std::string source_name, bool ha
       for (std::size_t i = 0; i < cells.size(); ++i) table.header_.push_back(std::to_string(i));
     }
     if (cells.size() != table.header_.size())
-      fail("{}: line {} has {} cells, the header has {} (a truncated or damaged row?)",
-           source_name, line_number, cells.size(), table.header_.size());
+      fail("{}: line {} has {} cells, the header has {} (a truncated or damaged row?)", source_name,
+           line_number, cells.size(), table.header_.size());
     table.cells_.push_back(std::move(cells));
     table.lines_.push_back(line_number);
     if (end == text.size()) break;

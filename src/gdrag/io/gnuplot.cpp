@@ -10,7 +10,9 @@
 
 namespace gdrag::io {
 
-bool gnuplot_available() { return std::system("gnuplot --version >/dev/null 2>&1") == 0; }
+bool gnuplot_available() {
+  return std::system("gnuplot --version >/dev/null 2>&1") == 0;
+}
 
 std::string gnuplot_datablock(const std::string& name,
                               const std::vector<std::vector<double>>& rows) {
@@ -23,13 +25,15 @@ std::string gnuplot_datablock(const std::string& name,
 void render_gnuplot(const std::string& commands, const std::vector<std::filesystem::path>& outputs,
                     int width, int height) {
   if (!gnuplot_available())
-    fail("gnuplot is needed for figures and was not found: install it with "
-         "`sudo apt-get install gnuplot-nox`");
+    fail(
+        "gnuplot is needed for figures and was not found: install it with "
+        "`sudo apt-get install gnuplot-nox`");
   for (const auto& output : outputs) {
     const std::string extension = output.extension().string();
     std::string terminal;
     if (extension == ".png") {
-      terminal = fmt::format("set terminal pngcairo size {},{} enhanced font 'Sans,11'", width, height);
+      terminal =
+          fmt::format("set terminal pngcairo size {},{} enhanced font 'Sans,11'", width, height);
     } else if (extension == ".svg") {
       terminal = fmt::format("set terminal svg size {},{} enhanced font 'Sans,11'", width, height);
     } else {
@@ -40,7 +44,8 @@ void render_gnuplot(const std::string& commands, const std::vector<std::filesyst
     std::filesystem::path script = output;
     script += fmt::format(".gp.tmp{}", ::getpid());
     write_file_atomically(script, [&](std::ostream& out) {
-      out << terminal << "\nset output '" << image.string() << "'\n" << commands << "\nunset output\n";
+      out << terminal << "\nset output '" << image.string() << "'\n"
+          << commands << "\nunset output\n";
     });
     const std::string command = fmt::format("gnuplot '{}' 2>&1", script.string());
     FILE* pipe = popen(command.c_str(), "r");

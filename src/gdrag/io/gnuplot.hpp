@@ -11,7 +11,8 @@ namespace gdrag::io {
 bool gnuplot_available();
 
 // Inline data for a script: "$name << EOD\n<rows>\nEOD\n", each row's values space-separated.
-std::string gnuplot_datablock(const std::string& name, const std::vector<std::vector<double>>& rows);
+std::string gnuplot_datablock(const std::string& name,
+                              const std::vector<std::vector<double>>& rows);
 
 // Renders `commands` into every file of `outputs` (.png: pngcairo, .svg: svg), `width` × `height`
 // pixels. UserError when gnuplot is missing (with the install hint) or rejects the script.

@@ -10,13 +10,13 @@
 namespace gdrag::io {
 namespace {
 
-constexpr std::array<const char*, 7> kMetaKeys = {"mass",     "diameter", "bulk_density", "gravity",
-                                                  "surface_z", "floor_z", "v0"};
+constexpr std::array<const char*, 7> kMetaKeys = {
+    "mass", "diameter", "bulk_density", "gravity", "surface_z", "floor_z", "v0"};
 
 std::optional<double>* meta_field(TrajectoryMeta& meta, std::size_t i) {
-  std::array<std::optional<double>*, 7> fields = {&meta.mass,      &meta.diameter, &meta.bulk_density,
-                                                  &meta.gravity,   &meta.surface_z, &meta.floor_z,
-                                                  &meta.v0};
+  std::array<std::optional<double>*, 7> fields = {
+      &meta.mass,    &meta.diameter, &meta.bulk_density, &meta.gravity, &meta.surface_z,
+      &meta.floor_z, &meta.v0};
   return fields[i];
 }
 
@@ -89,7 +89,9 @@ Trajectory read_trajectory(const std::filesystem::path& csv) {
     if (r > 0 && !(time[r] > time[r - 1]))
       fail("{}: line {}: time {} does not increase (previous {})", csv.string(), table.line_of(r),
            time[r], time[r - 1]);
-    auto vec = [&](const std::vector<std::vector<double>>& g) { return Vec3(g[0][r], g[1][r], g[2][r]); };
+    auto vec = [&](const std::vector<std::vector<double>>& g) {
+      return Vec3(g[0][r], g[1][r], g[2][r]);
+    };
     s.position = vec(pos);
     if (trajectory.fields.velocity) s.velocity = vec(vel);
     if (trajectory.fields.acceleration) s.acceleration = vec(acc);
@@ -99,7 +101,8 @@ Trajectory read_trajectory(const std::filesystem::path& csv) {
       s.orientation = Quat(quat[0][r], quat[1][r], quat[2][r], quat[3][r]);
   }
   const std::filesystem::path json = sidecar_path(csv);
-  if (std::filesystem::exists(json)) trajectory.meta = meta_from_json(read_json(json), json.string());
+  if (std::filesystem::exists(json))
+    trajectory.meta = meta_from_json(read_json(json), json.string());
   return trajectory;
 }
 
@@ -127,8 +130,8 @@ void write_trajectory(const std::filesystem::path& csv, const Trajectory& trajec
       put(f.force, s.force);
       put(f.angular_velocity, s.angular_velocity);
       if (f.orientation)
-        row.insert(row.end(), {s.orientation.w(), s.orientation.x(), s.orientation.y(),
-                               s.orientation.z()});
+        row.insert(row.end(),
+                   {s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()});
       writer.row(row);
     }
   });

@@ -1,0 +1,745 @@
+#include "gdrag/dem/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "gdrag/core/error.hpp"
+
+namespace gdrag::dem {
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+// Below this many items a loop runs on one thread: a parallel region costs more than it saves.
+constexpr std::int64_t kParallelMinimum = 2048;
+
+// Index of `partner` in the sorted range [first, last) of `partners`, or kNone.
+std::uint32_t find_sorted(const std::vector<std::uint32_t>& partners, std::uint32_t first,
+                          std::uint32_t last, std::uint32_t partner) {
+  const auto begin = partners.begin() + first;
+  const auto end = partners.begin() + last;
+  const auto it = std::lower_bound(begin, end, partner);
+  if (it == end || *it != partner) return kNone;
+  return static_cast<std::uint32_t>(it - partners.begin());
+}
+
+// The same contact seen from the other particle: every displacement changes sign.
+ContactHistory reversed(const ContactHistory& h) {
+  return {-h.shear, -h.rolling};
+}
+
+}  // namespace
+
+Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable materials,
+               EngineSettings settings)
+    : p_(std::move(particles)),
+      walls_(std::move(walls)),
+      materials_(std::move(materials)),
+      settings_(settings) {
+  if (!(settings_.dt > 0)) fail("the time step must be positive (got {})", settings_.dt);
+  const std::size_t n = p_.size();
+  if (n >= kNone) fail("too many particles ({}): at most {}", n, kNone - 1);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (double r : p_.radius) smallest = std::min(smallest, r);
+  if (n == 0) smallest = 1.0;
+  const double large_radius = settings_.large_ratio * smallest;
+  // Grains first, large particles after; both keep their input order.
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_partition(order.begin(), order.end(),
+                        [&](std::uint32_t k) { return p_.radius[k] <= large_radius; });
+  p_.permute(order);
+  small_count_ = 0;
+  max_small_radius_ = 0;
+  for (std::size_t k = 0; k < n && p_.radius[k] <= large_radius; ++k) {
+    ++small_count_;
+    max_small_radius_ = std::max(max_small_radius_, p_.radius[k]);
+  }
+  if (settings_.skin <= 0) settings_.skin = 0.2 * smallest;
+  for (std::uint32_t k = small_count_; k < n; ++k) {
+    LargeList list;
+    list.owner = k;
+    large_lists_.push_back(list);
+  }
+  wall_lists_.resize(walls_.size());
+  pairs_.row_start.assign(small_count_ + 1, 0);
+  pairs_.reverse_start.assign(small_count_ + 1, 0);
+}
+
+std::size_t Engine::index_of(std::int64_t id) const {
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (p_.id[k] == id) return k;
+  fail("no particle with id {}", id);
+}
+
+void Engine::zero_velocities() {
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    p_.velocity[k].setZero();
+    p_.angular_velocity[k].setZero();
+  }
+}
+
+void Engine::set_velocity(std::size_t index, const Vec3& velocity) {
+  p_.velocity[index] = velocity;
+}
+
+void Engine::initialize() {
+  rebuild();
+  compute_forces();
+  initialized_ = true;
+}
+
+void Engine::run(std::uint64_t steps) {
+  for (std::uint64_t s = 0; s < steps; ++s) step();
+}
+
+void Engine::step() {
+  if (!initialized_) initialize();
+  kick_and_drift();
+  time_ += settings_.dt;
+  ++steps_;
+  if (2 * grain_drift_ > settings_.skin) {
+    rebuild();
+  } else {
+    const std::vector<std::uint32_t> none;
+    for (LargeList& list : large_lists_)
+      if (large_list_stale(list)) refresh_large_list(list, none);
+  }
+  compute_forces();
+  kick();
+}
+
+// First half of velocity Verlet: v(n+½) = v(n) + dt/2 a(n), x(n+1) = x(n) + dt v(n+½); keeps
+// track of how far grains have moved since the neighbour list was built.
+void Engine::kick_and_drift() {
+  const double dt = settings_.dt;
+  const double half = 0.5 * dt;
+  const std::int64_t n = static_cast<std::int64_t>(p_.size());
+  const std::int64_t small = small_count_;
+  double drift2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : drift2) if (n > kParallelMinimum)
+  for (std::int64_t k = 0; k < n; ++k) {
+    p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
+    p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
+    p_.position[k] += dt * p_.velocity[k];
+    if (k < small)
+      drift2 = std::max(drift2, (p_.position[k] - position_at_build_[k]).squaredNorm());
+  }
+  grain_drift_ = std::sqrt(drift2);
+  // Orientation of the large particles: q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
+  for (std::size_t k = small_count_; k < p_.size(); ++k) {
+    const Vec3& w = p_.angular_velocity[k];
+    const double angle = w.norm() * dt;
+    if (angle > 0) {
+      p_.orientation[k] = (Quat(Eigen::AngleAxisd(angle, w.normalized())) * p_.orientation[k]);
+      p_.orientation[k].normalize();
+    }
+  }
+}
+
+void Engine::kick() {
+  const double half = 0.5 * settings_.dt;
+  const std::int64_t n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMinimum)
+  for (std::int64_t k = 0; k < n; ++k) {
+    p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
+    p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Neighbour search
+
+std::vector<std::uint32_t> Engine::bin_grains() {
+  const std::uint32_t small = small_count_;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (std::uint32_t k = 0; k < small; ++k) {
+    lo = lo.cwiseMin(p_.position[k]);
+    hi = hi.cwiseMax(p_.position[k]);
+  }
+  if (small == 0) lo = hi = Vec3::Zero();
+  // A cell holds any grain pair within reach: the largest grain diameter plus the skin. In a
+  // dilute state the box can be huge; the cells then grow so that there are at most ~2 per grain.
+  cell_size_ = 2 * max_small_radius_ + settings_.skin;
+  const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-12));
+  const double max_cells = 2.0 * small + 64.0;
+  const double cells = (extent / cell_size_).array().floor().matrix().cwiseMax(Vec3::Zero()).prod();
+  if (cells > max_cells) cell_size_ *= std::cbrt(cells / max_cells) * 1.01;
+  grid_origin_ = lo;
+  nx_ = static_cast<std::int64_t>(extent.x() / cell_size_) + 1;
+  ny_ = static_cast<std::int64_t>(extent.y() / cell_size_) + 1;
+  nz_ = static_cast<std::int64_t>(extent.z() / cell_size_) + 1;
+  const std::int64_t cell_count = nx_ * ny_ * nz_;
+
+  std::vector<std::uint32_t> cell_of(small);
+  const double inv = 1.0 / cell_size_;
+  for (std::uint32_t k = 0; k < small; ++k) {
+    const Vec3 u = (p_.position[k] - grid_origin_) * inv;
+    const std::int64_t ix = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
+    const std::int64_t iy = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.y()), 0, ny_ - 1);
+    const std::int64_t iz = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.z()), 0, nz_ - 1);
+    cell_of[k] = static_cast<std::uint32_t>(ix + nx_ * (iy + ny_ * iz));
+  }
+  // Counting sort by cell: stable, so the order is reproducible.
+  cell_start_.assign(cell_count + 1, 0);
+  for (std::uint32_t k = 0; k < small; ++k) ++cell_start_[cell_of[k] + 1];
+  for (std::int64_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
+  std::vector<std::uint32_t> order(p_.size());
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::uint32_t k = 0; k < small; ++k) order[fill[cell_of[k]]++] = k;
+  for (std::uint32_t k = small; k < p_.size(); ++k) order[k] = k;
+  return order;
+}
+
+void Engine::rebuild() {
+  ++stats_.rebuilds;
+  std::vector<std::uint32_t> order = bin_grains();
+  if (settings_.sort_particles) {
+    p_.permute(order);
+    grid_order_.resize(small_count_);
+    std::iota(grid_order_.begin(), grid_order_.end(), 0u);
+  } else {
+    grid_order_.assign(order.begin(), order.begin() + small_count_);
+    std::iota(order.begin(), order.end(), 0u);
+  }
+  // `order` is now old_of_new: the index each particle had before this rebuild.
+  position_at_build_.assign(p_.position.begin(), p_.position.begin() + small_count_);
+  grain_drift_ = 0.0;
+  PairList old = std::move(pairs_);
+  pairs_ = PairList{};
+  build_grain_pairs(order, old);
+  build_wall_lists(order);
+  for (LargeList& list : large_lists_) refresh_large_list(list, order);
+  stats_.pairs = pairs_.partner.size();
+}
+
+void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, const PairList& old) {
+  const std::int64_t small = small_count_;
+  const double skin = settings_.skin;
+  const double inv = 1.0 / cell_size_;
+  pairs_.row_start.assign(small + 1, 0);
+  // Visits the candidates of grain i (j > i in the 27 cells around it) in increasing j.
+  auto for_each_neighbor = [&](std::int64_t i, auto&& visit) {
+    const Vec3 u = (p_.position[i] - grid_origin_) * inv;
+    const std::int64_t cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
+    const std::int64_t cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.y()), 0, ny_ - 1);
+    const std::int64_t cz = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.z()), 0, nz_ - 1);
+    const Vec3 xi = p_.position[i];
+    const double ri = p_.radius[i];
+    for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
+        for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1);
+             ++x) {
+          const std::int64_t c = x + nx_ * (y + ny_ * z);
+          for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
+            const std::uint32_t j = grid_order_[m];
+            if (j <= i) continue;
+            const double reach = ri + p_.radius[j] + skin;
+            if ((xi - p_.position[j]).squaredNorm() < reach * reach) visit(j);
+          }
+        }
+  };
+#pragma omp parallel for schedule(dynamic, 512) if (small > kParallelMinimum)
+  for (std::int64_t i = 0; i < small; ++i) {
+    std::uint32_t count = 0;
+    for_each_neighbor(i, [&](std::uint32_t) { ++count; });
+    pairs_.row_start[i + 1] = count;
+  }
+  for (std::int64_t i = 0; i < small; ++i) pairs_.row_start[i + 1] += pairs_.row_start[i];
+  const std::size_t total = pairs_.row_start[small];
+  pairs_.partner.resize(total);
+  pairs_.history.assign(total, ContactHistory{});
+  pairs_.force.assign(total, Vec3::Zero());
+  pairs_.partner_torque.assign(total, Vec3::Zero());
+  pairs_.overlap.assign(total, 0.0);
+  const bool has_old = !old.partner.empty();
+#pragma omp parallel for schedule(dynamic, 512) if (small > kParallelMinimum)
+  for (std::int64_t i = 0; i < small; ++i) {
+    std::uint32_t k = pairs_.row_start[i];
+    for_each_neighbor(i, [&](std::uint32_t j) { pairs_.partner[k++] = j; });
+    const auto first = pairs_.partner.begin() + pairs_.row_start[i];
+    const auto last = pairs_.partner.begin() + pairs_.row_start[i + 1];
+    if (!std::is_sorted(first, last)) std::sort(first, last);
+    if (!has_old) continue;
+    // Carry the contact history over: the pair was stored under the lower old index.
+    for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
+      const std::uint32_t a = old_of_new[i];
+      const std::uint32_t b = old_of_new[pairs_.partner[q]];
+      const std::uint32_t owner = std::min(a, b);
+      const std::uint32_t other = std::max(a, b);
+      if (owner >= old.row_start.size() - 1) continue;
+      const std::uint32_t found =
+          find_sorted(old.partner, old.row_start[owner], old.row_start[owner + 1], other);
+      if (found == kNone) continue;
+      pairs_.history[q] = a < b ? old.history[found] : reversed(old.history[found]);
+    }
+  }
+  // Reverse index: for each grain, the pairs in which it is the partner, in pair order.
+  pairs_.reverse_start.assign(small + 1, 0);
+  for (std::uint32_t j : pairs_.partner) ++pairs_.reverse_start[j + 1];
+  for (std::int64_t i = 0; i < small; ++i) pairs_.reverse_start[i + 1] += pairs_.reverse_start[i];
+  pairs_.reverse_pair.resize(total);
+  std::vector<std::uint32_t> fill(pairs_.reverse_start.begin(), pairs_.reverse_start.end() - 1);
+  for (std::uint32_t k = 0; k < total; ++k) pairs_.reverse_pair[fill[pairs_.partner[k]]++] = k;
+}
+
+void Engine::build_wall_lists(const std::vector<std::uint32_t>& old_of_new) {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    WallList old = std::move(wall_lists_[w]);
+    WallList& list = wall_lists_[w];
+    list = WallList{};
+    Vec3 normal;
+    for (std::uint32_t k = 0; k < small_count_; ++k)
+      if (walls_[w].gap(p_.position[k], normal) < p_.radius[k] + settings_.skin)
+        list.particle.push_back(k);
+    list.history.assign(list.particle.size(), ContactHistory{});
+    list.force.assign(list.particle.size(), Vec3::Zero());
+    list.overlap.assign(list.particle.size(), 0.0);
+    if (old.particle.empty()) continue;
+    // The old list is sorted by old index: look each particle's old index up.
+    for (std::size_t e = 0; e < list.particle.size(); ++e) {
+      const std::uint32_t before = old_of_new[list.particle[e]];
+      const auto it = std::lower_bound(old.particle.begin(), old.particle.end(), before);
+      if (it != old.particle.end() && *it == before)
+        list.history[e] = old.history[it - old.particle.begin()];
+    }
+  }
+}
+
+double Engine::large_skin_of(std::uint32_t owner) const {
+  return settings_.large_skin > 0 ? settings_.large_skin : 0.25 * p_.radius[owner];
+}
+
+bool Engine::large_list_stale(const LargeList& list) const {
+  // The list holds every grain within R + r + skin when built; it stays complete while the
+  // large particle's and the grains' displacements since then add up to less than the skin.
+  const double moved = (p_.position[list.owner] - list.built_at).norm();
+  return moved + grain_drift_ + list.grain_drift_at_build > large_skin_of(list.owner);
+}
+
+void Engine::refresh_large_list(LargeList& list, const std::vector<std::uint32_t>& old_of_new) {
+  ++stats_.large_refreshes;
+  const std::uint32_t o = list.owner;
+  const Vec3 x = p_.position[o];
+  const double skin = large_skin_of(o);
+  // Grains have moved up to grain_drift_ since they were binned: widen the search by that much.
+  const double reach = p_.radius[o] + max_small_radius_ + skin + grain_drift_;
+  std::vector<std::uint32_t> partner;
+  const double inv = 1.0 / cell_size_;
+  std::int64_t lo[3], hi[3];
+  const std::int64_t dims[3] = {nx_, ny_, nz_};
+  bool empty = small_count_ == 0;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<std::int64_t>(std::floor((x[a] - reach - grid_origin_[a]) * inv));
+    hi[a] = static_cast<std::int64_t>(std::floor((x[a] + reach - grid_origin_[a]) * inv));
+    // Grains beyond the grid's edge are binned in its outer cells.
+    if (hi[a] < 0 || lo[a] > dims[a] - 1) {
+      lo[a] = std::clamp<std::int64_t>(lo[a], 0, dims[a] - 1);
+      hi[a] = std::clamp<std::int64_t>(hi[a], 0, dims[a] - 1);
+    } else {
+      lo[a] = std::max<std::int64_t>(lo[a], 0);
+      hi[a] = std::min(hi[a], dims[a] - 1);
+    }
+  }
+  if (!empty) {
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::int64_t xx = lo[0]; xx <= hi[0]; ++xx) {
+          const std::int64_t c = xx + nx_ * (y + ny_ * z);
+          for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
+            const std::uint32_t j = grid_order_[m];
+            const double cutoff = p_.radius[o] + p_.radius[j] + skin;
+            if ((x - p_.position[j]).squaredNorm() < cutoff * cutoff) partner.push_back(j);
+          }
+        }
+  }
+  std::sort(partner.begin(), partner.end());
+  std::vector<ContactHistory> history(partner.size());
+  for (std::size_t e = 0; e < partner.size(); ++e) {
+    const std::uint32_t before = old_of_new.empty() ? partner[e] : old_of_new[partner[e]];
+    const auto it = std::lower_bound(list.partner.begin(), list.partner.end(), before);
+    if (it != list.partner.end() && *it == before)
+      history[e] = list.history[it - list.partner.begin()];
+  }
+  list.partner = std::move(partner);
+  list.history = std::move(history);
+  list.force.assign(list.partner.size(), Vec3::Zero());
+  list.owner_torque.assign(list.partner.size(), Vec3::Zero());
+  list.partner_torque.assign(list.partner.size(), Vec3::Zero());
+  list.overlap.assign(list.partner.size(), 0.0);
+  list.built_at = x;
+  list.grain_drift_at_build = grain_drift_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Forces
+
+// The contact point lies mid-way through the overlap: the lever arms R − δ/2 add up to the
+// distance of the centres, so contact torques conserve angular momentum exactly.
+ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, const Vec3& normal,
+                                      double overlap) const {
+  const double ri = p_.radius[i];
+  const double rj = p_.radius[j];
+  ContactGeometry g;
+  g.normal = normal;
+  g.overlap = overlap;
+  g.relative_velocity = p_.velocity[i] - p_.velocity[j];
+  g.surface_spin =
+      (ri - 0.5 * overlap) * p_.angular_velocity[i] + (rj - 0.5 * overlap) * p_.angular_velocity[j];
+  g.relative_spin = p_.angular_velocity[i] - p_.angular_velocity[j];
+  g.effective_radius = ri * rj / (ri + rj);
+  g.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
+  return g;
+}
+
+ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal, double overlap) const {
+  ContactGeometry g;
+  g.normal = normal;
+  g.overlap = overlap;
+  g.relative_velocity = p_.velocity[i];
+  // Lever arm R as in LIGGGHTS: the wall absorbs any angular momentum, and the rigid-body laws of
+  // the Chung–Ooi oblique tests assume it (R − δ would cost 2 % of the spin at δ/R = 2.7 %).
+  g.surface_spin = p_.radius[i] * p_.angular_velocity[i];
+  g.relative_spin = p_.angular_velocity[i];
+  g.effective_radius = p_.radius[i];
+  g.effective_mass = 1.0 / p_.inv_mass[i];
+  return g;
+}
+
+void Engine::compute_forces() {
+  switch (settings_.rolling) {
+    case RollingModel::none:
+      grain_pair_forces<RollingModel::none>();
+      gather_partner_forces();
+      wall_forces<RollingModel::none>();
+      large_forces<RollingModel::none>();
+      large_extra_forces<RollingModel::none>();
+      break;
+    case RollingModel::cdt:
+      grain_pair_forces<RollingModel::cdt>();
+      gather_partner_forces();
+      wall_forces<RollingModel::cdt>();
+      large_forces<RollingModel::cdt>();
+      large_extra_forces<RollingModel::cdt>();
+      break;
+    case RollingModel::epsd:
+      grain_pair_forces<RollingModel::epsd>();
+      gather_partner_forces();
+      wall_forces<RollingModel::epsd>();
+      large_forces<RollingModel::epsd>();
+      large_extra_forces<RollingModel::epsd>();
+      break;
+  }
+}
+
+// Each grain's own row: its forces are summed in registers, the partners' shares are stored per
+// pair for gather_partner_forces().
+template <RollingModel kRolling>
+void Engine::grain_pair_forces() {
+  const std::int64_t small = small_count_;
+  const double dt = settings_.dt;
+  PairList& pl = pairs_;
+#pragma omp parallel for schedule(static, 256) if (small > kParallelMinimum)
+  for (std::int64_t i = 0; i < small; ++i) {
+    Vec3 f = Vec3::Zero();
+    Vec3 t = Vec3::Zero();
+    const Vec3 xi = p_.position[i];
+    const double ri = p_.radius[i];
+    const MaterialId mi = p_.material[i];
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = pl.partner[k];
+      const Vec3 d = xi - p_.position[j];
+      const double reach = ri + p_.radius[j];
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= reach * reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
+        pl.history[k] = ContactHistory{};
+        pl.force[k].setZero();
+        pl.partner_torque[k].setZero();
+        pl.overlap[k] = 0;
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      const ContactGeometry g =
+          pair_geometry(static_cast<std::uint32_t>(i), j, d / dist, reach - dist);
+      const ContactForce c =
+          hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt, pl.history[k]);
+      f += c.force;
+      t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
+      pl.force[k] = c.force;
+      pl.partner_torque[k] = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+      pl.overlap[k] = g.overlap;
+    }
+    p_.force[i] = f;
+    p_.torque[i] = t;
+  }
+}
+
+void Engine::gather_partner_forces() {
+  const std::int64_t small = small_count_;
+  const Vec3 gravity = settings_.gravity;
+  const PairList& pl = pairs_;
+#pragma omp parallel for schedule(static, 256) if (small > kParallelMinimum)
+  for (std::int64_t j = 0; j < small; ++j) {
+    Vec3 f = p_.force[j];
+    Vec3 t = p_.torque[j];
+    for (std::uint32_t m = pl.reverse_start[j]; m < pl.reverse_start[j + 1]; ++m) {
+      const std::uint32_t k = pl.reverse_pair[m];
+      f -= pl.force[k];
+      t += pl.partner_torque[k];
+    }
+    p_.force[j] = f + p_.mass[j] * gravity;
+    p_.torque[j] = t;
+  }
+  for (std::size_t k = small_count_; k < p_.size(); ++k) {
+    p_.force[k] = p_.mass[k] * gravity;
+    p_.torque[k].setZero();
+  }
+}
+
+template <RollingModel kRolling>
+void Engine::wall_forces() {
+  const double dt = settings_.dt;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Wall& wall = walls_[w];
+    WallList& list = wall_lists_[w];
+    const std::int64_t count = static_cast<std::int64_t>(list.particle.size());
+#pragma omp parallel for schedule(static, 256) if (count > kParallelMinimum)
+    for (std::int64_t e = 0; e < count; ++e) {
+      const std::uint32_t k = list.particle[e];
+      Vec3 normal;
+      const double overlap = p_.radius[k] - wall.gap(p_.position[k], normal);
+      if (overlap <= 0 || p_.inv_mass[k] == 0) {
+        list.history[e] = ContactHistory{};
+        list.force[e].setZero();
+        list.overlap[e] = 0;
+        continue;
+      }
+      const ContactGeometry g = wall_geometry(k, normal, overlap);
+      const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(p_.material[k], wall.material),
+                                                     g, dt, list.history[e]);
+      p_.force[k] += c.force;
+      p_.torque[k] += c.rolling_torque - p_.radius[k] * c.lever_torque;
+      list.force[e] = c.force;
+      list.overlap[e] = overlap;
+    }
+  }
+}
+
+// A large particle's contacts are evaluated in parallel, then applied in list order.
+template <RollingModel kRolling>
+void Engine::large_forces() {
+  const double dt = settings_.dt;
+  for (LargeList& list : large_lists_) {
+    const std::uint32_t o = list.owner;
+    const std::int64_t count = static_cast<std::int64_t>(list.partner.size());
+#pragma omp parallel for schedule(static, 64) if (count > kParallelMinimum / 8)
+    for (std::int64_t e = 0; e < count; ++e) {
+      const std::uint32_t j = list.partner[e];
+      const Vec3 d = p_.position[o] - p_.position[j];
+      const double reach = p_.radius[o] + p_.radius[j];
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= reach * reach || p_.inv_mass[o] + p_.inv_mass[j] == 0) {
+        list.history[e] = ContactHistory{};
+        list.force[e].setZero();
+        list.owner_torque[e].setZero();
+        list.partner_torque[e].setZero();
+        list.overlap[e] = 0;
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      const ContactGeometry g = pair_geometry(o, j, d / dist, reach - dist);
+      const ContactForce c = hertz_mindlin<kRolling>(
+          materials_.pair(p_.material[o], p_.material[j]), g, dt, list.history[e]);
+      list.force[e] = c.force;
+      list.owner_torque[e] = c.rolling_torque - (p_.radius[o] - 0.5 * g.overlap) * c.lever_torque;
+      list.partner_torque[e] =
+          -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+      list.overlap[e] = g.overlap;
+    }
+    for (std::int64_t e = 0; e < count; ++e) {
+      if (list.overlap[e] <= 0) continue;
+      const std::uint32_t j = list.partner[e];
+      p_.force[o] += list.force[e];
+      p_.torque[o] += list.owner_torque[e];
+      p_.force[j] -= list.force[e];
+      p_.torque[j] += list.partner_torque[e];
+    }
+  }
+}
+
+// Large particles against walls and against each other: few contacts, looked at every step.
+template <RollingModel kRolling>
+void Engine::large_extra_forces() {
+  const double dt = settings_.dt;
+  const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+  auto apply = [&](std::pair<std::int64_t, std::int64_t> key, bool touching, auto&& evaluate) {
+    auto it = large_extra_history_.find(key);
+    if (!touching) {
+      if (it != large_extra_history_.end()) large_extra_history_.erase(it);
+      return;
+    }
+    if (it == large_extra_history_.end())
+      it = large_extra_history_.emplace(key, ContactHistory{}).first;
+    evaluate(it->second);
+  };
+  for (std::uint32_t o = small_count_; o < n; ++o) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      Vec3 normal;
+      const double overlap = p_.radius[o] - walls_[w].gap(p_.position[o], normal);
+      const bool touching = overlap > 0 && p_.inv_mass[o] > 0;
+      apply({p_.id[o], -1 - static_cast<std::int64_t>(w)}, touching, [&](ContactHistory& h) {
+        const ContactForce c =
+            hertz_mindlin<kRolling>(materials_.pair(p_.material[o], walls_[w].material),
+                                    wall_geometry(o, normal, overlap), dt, h);
+        p_.force[o] += c.force;
+        p_.torque[o] += c.rolling_torque - p_.radius[o] * c.lever_torque;
+      });
+    }
+    for (std::uint32_t j = o + 1; j < n; ++j) {
+      const Vec3 d = p_.position[o] - p_.position[j];
+      const double reach = p_.radius[o] + p_.radius[j];
+      const double dist = d.norm();
+      const bool touching = dist < reach && p_.inv_mass[o] + p_.inv_mass[j] > 0;
+      apply({p_.id[o], p_.id[j]}, touching, [&](ContactHistory& h) {
+        const double overlap = reach - dist;
+        const ContactForce c =
+            hertz_mindlin<kRolling>(materials_.pair(p_.material[o], p_.material[j]),
+                                    pair_geometry(o, j, d / dist, overlap), dt, h);
+        p_.force[o] += c.force;
+        p_.torque[o] += c.rolling_torque - (p_.radius[o] - 0.5 * overlap) * c.lever_torque;
+        p_.force[j] -= c.force;
+        p_.torque[j] += -(p_.radius[j] - 0.5 * overlap) * c.lever_torque - c.rolling_torque;
+      });
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Diagnostics
+
+std::vector<ContactRecord> Engine::contacts() const {
+  std::vector<ContactRecord> out;
+  auto pair_record = [&](std::uint32_t i, std::uint32_t j, const Vec3& force, double overlap) {
+    const Vec3 d = p_.position[i] - p_.position[j];
+    const Vec3 n = d.normalized();
+    ContactRecord r;
+    r.i = p_.id[i];
+    r.j = p_.id[j];
+    r.point = p_.position[i] - (p_.radius[i] - 0.5 * overlap) * n;
+    r.force = force;
+    r.overlap = overlap;
+    r.normal_force = force.dot(n);
+    out.push_back(r);
+  };
+  for (std::uint32_t i = 0; i < small_count_; ++i)
+    for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k)
+      if (pairs_.overlap[k] > 0)
+        pair_record(i, pairs_.partner[k], pairs_.force[k], pairs_.overlap[k]);
+  for (const LargeList& list : large_lists_)
+    for (std::size_t e = 0; e < list.partner.size(); ++e)
+      if (list.overlap[e] > 0)
+        pair_record(list.owner, list.partner[e], list.force[e], list.overlap[e]);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const WallList& list = wall_lists_[w];
+    for (std::size_t e = 0; e < list.particle.size(); ++e) {
+      if (list.overlap[e] <= 0) continue;
+      const std::uint32_t k = list.particle[e];
+      Vec3 normal;
+      const double gap = walls_[w].gap(p_.position[k], normal);
+      ContactRecord r;
+      r.i = p_.id[k];
+      r.j = -1 - static_cast<std::int64_t>(w);
+      r.point = p_.position[k] - gap * normal;
+      r.force = list.force[e];
+      r.overlap = list.overlap[e];
+      r.normal_force = list.force[e].dot(normal);
+      out.push_back(r);
+    }
+  }
+  // Large particles against walls or each other: recomputed geometry, force not kept.
+  for (const auto& [key, history] : large_extra_history_) {
+    (void)history;
+    ContactRecord r;
+    r.i = key.first;
+    r.j = key.second;
+    const std::size_t i = index_of(key.first);
+    Vec3 normal;
+    if (key.second < 0) {
+      const double gap = walls_[-1 - key.second].gap(p_.position[i], normal);
+      r.overlap = p_.radius[i] - gap;
+      r.point = p_.position[i] - gap * normal;
+    } else {
+      const std::size_t j = index_of(key.second);
+      const Vec3 d = p_.position[i] - p_.position[j];
+      r.overlap = p_.radius[i] + p_.radius[j] - d.norm();
+      r.point = p_.position[i] - (p_.radius[i] - 0.5 * r.overlap) * d.normalized();
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::size_t Engine::contact_count() const {
+  std::size_t count = large_extra_history_.size();
+  for (double d : pairs_.overlap) count += d > 0;
+  for (const LargeList& list : large_lists_)
+    for (double d : list.overlap) count += d > 0;
+  for (const WallList& list : wall_lists_)
+    for (double d : list.overlap) count += d > 0;
+  return count;
+}
+
+EnergyReport Engine::energy() const {
+  EnergyReport e;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (p_.inv_mass[k] == 0) continue;
+    e.translational += 0.5 * p_.mass[k] * p_.velocity[k].squaredNorm();
+    e.rotational += 0.5 / p_.inv_inertia[k] * p_.angular_velocity[k].squaredNorm();
+    e.gravitational -= p_.mass[k] * settings_.gravity.dot(p_.position[k]);
+  }
+  // Stored elastic energy: (8/15) E* sqrt(R*) δ^(5/2) in the normal spring plus ½ k_t |ξ|².
+  auto spring = [&](const PairConstants& c, double r_eff, double overlap, const ContactHistory& h) {
+    const double sqrt_rd = std::sqrt(r_eff * overlap);
+    return (8.0 / 15.0) * c.e_star * sqrt_rd * overlap * overlap +
+           0.5 * 8.0 * c.g_star * sqrt_rd * h.shear.squaredNorm();
+  };
+  for (std::uint32_t i = 0; i < small_count_; ++i)
+    for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k) {
+      const std::uint32_t j = pairs_.partner[k];
+      const double overlap = p_.radius[i] + p_.radius[j] - (p_.position[i] - p_.position[j]).norm();
+      if (overlap <= 0) continue;
+      const double r_eff = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
+      e.elastic += spring(materials_.pair(p_.material[i], p_.material[j]), r_eff, overlap,
+                          pairs_.history[k]);
+    }
+  for (const LargeList& list : large_lists_)
+    for (std::size_t q = 0; q < list.partner.size(); ++q) {
+      const std::uint32_t i = list.owner, j = list.partner[q];
+      const double overlap = p_.radius[i] + p_.radius[j] - (p_.position[i] - p_.position[j]).norm();
+      if (overlap <= 0) continue;
+      const double r_eff = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
+      e.elastic +=
+          spring(materials_.pair(p_.material[i], p_.material[j]), r_eff, overlap, list.history[q]);
+    }
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (std::size_t q = 0; q < wall_lists_[w].particle.size(); ++q) {
+      const std::uint32_t k = wall_lists_[w].particle[q];
+      Vec3 normal;
+      const double overlap = p_.radius[k] - walls_[w].gap(p_.position[k], normal);
+      if (overlap <= 0) continue;
+      e.elastic += spring(materials_.pair(p_.material[k], walls_[w].material), p_.radius[k],
+                          overlap, wall_lists_[w].history[q]);
+    }
+  return e;
+}
+
+Vec3 Engine::momentum() const {
+  Vec3 total = Vec3::Zero();
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (p_.inv_mass[k] > 0) total += p_.mass[k] * p_.velocity[k];
+  return total;
+}
+
+}  // namespace gdrag::dem

@@ -1,0 +1,58 @@
+#include "gdrag/dem/particles.hpp"
+
+#include <numbers>
+
+namespace gdrag::dem {
+
+void ParticleStore::add(const Vec3& x, const Vec3& v, const Vec3& omega, double r, double density,
+                        MaterialId mat, std::int64_t identity) {
+  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  add_with_mass(x, v, omega, r, m, mat, identity);
+}
+
+void ParticleStore::add_with_mass(const Vec3& x, const Vec3& v, const Vec3& omega, double r,
+                                  double m, MaterialId mat, std::int64_t identity) {
+  position.push_back(x);
+  velocity.push_back(v);
+  angular_velocity.push_back(omega);
+  force.push_back(Vec3::Zero());
+  torque.push_back(Vec3::Zero());
+  radius.push_back(r);
+  mass.push_back(m);
+  inv_mass.push_back(1.0 / m);
+  inv_inertia.push_back(1.0 / (0.4 * m * r * r));
+  material.push_back(mat);
+  id.push_back(identity);
+  orientation.push_back(Quat::Identity());
+}
+
+void ParticleStore::fix(std::size_t k) {
+  inv_mass[k] = 0.0;
+  inv_inertia[k] = 0.0;
+}
+
+namespace {
+template <class T>
+void apply(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(values.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = values[order[k]];
+  values.swap(out);
+}
+}  // namespace
+
+void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
+  apply(position, order);
+  apply(velocity, order);
+  apply(angular_velocity, order);
+  apply(force, order);
+  apply(torque, order);
+  apply(radius, order);
+  apply(mass, order);
+  apply(inv_mass, order);
+  apply(inv_inertia, order);
+  apply(material, order);
+  apply(id, order);
+  apply(orientation, order);
+}
+
+}  // namespace gdrag::dem

@@ -1,0 +1,33 @@
+#pragma once
+// Particle state as a structure of arrays: the hot loops stream through what they need.
+#include <cstdint>
+#include <vector>
+
+#include "gdrag/core/vec.hpp"
+#include "gdrag/dem/material.hpp"
+
+namespace gdrag::dem {
+
+struct ParticleStore {
+  std::vector<Vec3> position, velocity, angular_velocity, force, torque;
+  std::vector<double> radius, mass, inv_mass, inv_inertia;
+  std::vector<MaterialId> material;
+  std::vector<std::int64_t> id;   // stable identity: the index in the input, kept through sorting
+  std::vector<Quat> orientation;  // integrated for large particles (projectiles) only
+
+  std::size_t size() const { return position.size(); }
+
+  // Appends a solid sphere of `density`; moment of inertia 2/5 m r².
+  void add(const Vec3& x, const Vec3& v, const Vec3& omega, double r, double density,
+           MaterialId mat, std::int64_t identity);
+  // Appends a sphere of given mass (a projectile whose mass is not density × volume).
+  void add_with_mass(const Vec3& x, const Vec3& v, const Vec3& omega, double r, double m,
+                     MaterialId mat, std::int64_t identity);
+  // Makes particle k immovable (infinite mass and inertia: a fixed obstacle).
+  void fix(std::size_t k);
+  bool is_fixed(std::size_t k) const { return inv_mass[k] == 0.0; }
+  // Reorders every array: new index k holds what was at old index order[k].
+  void permute(const std::vector<std::uint32_t>& order);
+};
+
+}  // namespace gdrag::dem

@@ -1,0 +1,3 @@
+gdrag_add_part(scenario
+  SOURCES simulation_spec.cpp run.cpp
+  DEPENDS gdrag_dem gdrag_io)

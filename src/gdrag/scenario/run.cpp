@@ -1,0 +1,86 @@
+#include "gdrag/scenario/run.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "gdrag/core/error.hpp"
+#include "gdrag/core/version.hpp"
+#include "gdrag/io/atomic_file.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+// One frame of particles.csv, in id order.
+void write_frame(std::ostream& out, const dem::Engine& engine) {
+  const dem::ParticleStore& p = engine.particles();
+  std::vector<std::size_t> by_id(p.size());
+  std::iota(by_id.begin(), by_id.end(), 0);
+  std::sort(by_id.begin(), by_id.end(),
+            [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  fmt::memory_buffer buffer;
+  for (std::size_t k : by_id) {
+    const Vec3& x = p.position[k];
+    const Vec3& v = p.velocity[k];
+    const Vec3& w = p.angular_velocity[k];
+    fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                   engine.steps_done(), engine.time(), p.id[k], x.x(), x.y(), x.z(), v.x(), v.y(),
+                   v.z(), w.x(), w.y(), w.z(), p.radius[k]);
+  }
+  out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+}
+
+}  // namespace
+
+int use_threads(int threads) {
+  if (threads < 0) fail("--threads must be >= 1 (got {})", threads);
+  if (threads > 0) omp_set_num_threads(threads);
+  return omp_get_max_threads();
+}
+
+RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) {
+  const int threads = use_threads(options.threads);
+  io::ensure_directory(options.out_dir);
+  dem::Engine engine = make_engine(spec);
+  const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration / spec.engine.dt));
+  const std::uint64_t every = spec.output.particles_every;
+
+  io::AtomicOutputFile particles(options.out_dir / "particles.csv");
+  particles.stream() << kParticleColumns << '\n';
+  write_frame(particles.stream(), engine);
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint64_t s = 1; s <= steps; ++s) {
+    engine.step();
+    if ((every > 0 && s % every == 0) || s == steps) write_frame(particles.stream(), engine);
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  particles.commit();
+
+  RunResult result;
+  result.steps = steps;
+  result.simulated_time = engine.time();
+  result.wall_time = wall;
+  result.particle_steps_per_second =
+      wall > 0 ? static_cast<double>(steps * engine.particles().size()) / wall : 0.0;
+  const dem::EnergyReport energy = engine.energy();
+  result.summary = io::Json{{"version", kVersion},
+                            {"config_hash", spec.config_hash},
+                            {"seed", spec.seed},
+                            {"threads", threads},
+                            {"steps", steps},
+                            {"wall_time", wall},
+                            {"dt", spec.engine.dt},
+                            {"simulated_time", engine.time()},
+                            {"particles", engine.particles().size()},
+                            {"particle_steps_per_second", result.particle_steps_per_second},
+                            {"neighbor_rebuilds", engine.neighbor_stats().rebuilds},
+                            {"contacts_at_end", engine.contact_count()},
+                            {"kinetic_energy_at_end", energy.translational + energy.rotational}};
+  io::write_json(options.out_dir / "summary.json", result.summary);
+  return result;
+}
+
+}  // namespace gdrag::scenario

@@ -1,0 +1,34 @@
+#pragma once
+// `gdrag run`: advances a SimulationSpec for its duration and writes DIR/particles.csv and
+// DIR/summary.json.
+#include <cstdint>
+#include <filesystem>
+
+#include "gdrag/dem/engine.hpp"
+#include "gdrag/io/json_file.hpp"
+#include "gdrag/scenario/simulation_spec.hpp"
+
+namespace gdrag::scenario {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  int threads = 0;  // 0: OpenMP's default
+};
+
+struct RunResult {
+  std::uint64_t steps = 0;
+  double simulated_time = 0.0;
+  double wall_time = 0.0;  // s
+  double particle_steps_per_second = 0.0;
+  io::Json summary;
+};
+
+// Columns of particles.csv; id is the particle's index in the config, from 0.
+inline constexpr const char* kParticleColumns = "step,time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius";
+
+RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options);
+
+// Sets OpenMP's thread count (0 keeps the default) and returns the count in use.
+int use_threads(int threads);
+
+}  // namespace gdrag::scenario

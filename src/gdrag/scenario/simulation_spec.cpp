@@ -1,0 +1,279 @@
+#include "gdrag/scenario/simulation_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "gdrag/core/error.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+dem::Material read_material(const io::ConfigTable& t) {
+  dem::Material m;
+  m.name = t.string("name");
+  m.density = t.number("density");
+  m.youngs_modulus = t.number("youngs_modulus");
+  m.poisson_ratio = t.number("poisson_ratio");
+  m.restitution = t.number("restitution");
+  m.friction = t.number("friction");
+  m.rolling_friction = t.number_or("rolling_friction", 0.0);
+  if (!(m.density > 0)) t.fail_at("density", fmt::format("must be positive (got {})", m.density));
+  if (!(m.youngs_modulus > 0))
+    t.fail_at("youngs_modulus", fmt::format("must be positive (got {})", m.youngs_modulus));
+  if (!(m.poisson_ratio > -1 && m.poisson_ratio < 0.5))
+    t.fail_at("poisson_ratio", fmt::format("must lie in (-1, 0.5) (got {})", m.poisson_ratio));
+  if (!(m.restitution > 0 && m.restitution <= 1))
+    t.fail_at("restitution", fmt::format("must lie in (0, 1] (got {})", m.restitution));
+  if (!(m.friction >= 0)) t.fail_at("friction", fmt::format("must be >= 0 (got {})", m.friction));
+  if (!(m.rolling_friction >= 0))
+    t.fail_at("rolling_friction", fmt::format("must be >= 0 (got {})", m.rolling_friction));
+  return m;
+}
+
+dem::MaterialId material_named(const io::ConfigTable& t, const std::string& key,
+                               const std::vector<dem::Material>& materials) {
+  const std::string name = t.string(key);
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == name) return static_cast<dem::MaterialId>(i);
+  std::vector<std::string> names;
+  for (const auto& m : materials) names.push_back(m.name);
+  t.fail_at(key, fmt::format("no material named '{}' (defined: {})", name, fmt::join(names, ", ")));
+}
+
+dem::PairOverride read_pair(const io::ConfigTable& t, const std::vector<dem::Material>& materials) {
+  const std::vector<std::string> names = t.strings("materials");
+  if (names.size() != 2) t.fail_at("materials", "expected two material names");
+  dem::PairOverride o;
+  dem::MaterialId ids[2];
+  for (int k = 0; k < 2; ++k) {
+    auto it = std::find_if(materials.begin(), materials.end(),
+                           [&](const dem::Material& m) { return m.name == names[k]; });
+    if (it == materials.end())
+      t.fail_at("materials", fmt::format("no material named '{}'", names[k]));
+    ids[k] = static_cast<dem::MaterialId>(it - materials.begin());
+  }
+  o.a = ids[0];
+  o.b = ids[1];
+  o.restitution = t.optional_number("restitution");
+  o.friction = t.optional_number("friction");
+  o.rolling_friction = t.optional_number("rolling_friction");
+  if (o.restitution && !(*o.restitution > 0 && *o.restitution <= 1))
+    t.fail_at("restitution", fmt::format("must lie in (0, 1] (got {})", *o.restitution));
+  if (o.friction && !(*o.friction >= 0)) t.fail_at("friction", "must be >= 0");
+  if (o.rolling_friction && !(*o.rolling_friction >= 0))
+    t.fail_at("rolling_friction", "must be >= 0");
+  return o;
+}
+
+Vec3 unit_vector(const io::ConfigTable& t, const std::string& key, const Vec3& fallback) {
+  const Vec3 v = t.vec3_or(key, fallback);
+  if (!(v.norm() > 0)) t.fail_at(key, "must be a non-zero vector");
+  return v.normalized();
+}
+
+dem::Wall read_wall(const io::ConfigTable& t, const std::vector<dem::Material>& materials) {
+  dem::Wall w;
+  const std::string type = t.string("type");
+  w.material = material_named(t, "material", materials);
+  w.point = t.vec3("point");
+  if (type == "plane") {
+    w.kind = dem::Wall::Kind::plane;
+    w.direction = unit_vector(t, "normal", Vec3::UnitZ());
+    if (!t.has("normal")) t.fail_at("normal", "missing; expected the plane's normal [x, y, z]");
+  } else if (type == "cylinder") {
+    w.kind = dem::Wall::Kind::cylinder;
+    w.direction = unit_vector(t, "axis", Vec3::UnitZ());
+    w.radius = t.number("radius");
+    if (!(w.radius > 0)) t.fail_at("radius", fmt::format("must be positive (got {})", w.radius));
+  } else {
+    t.fail_at("type", fmt::format("expected \"plane\" or \"cylinder\", got \"{}\"", type));
+  }
+  return w;
+}
+
+dem::RollingModel read_rolling_model(const io::ConfigTable& t) {
+  const std::string name = t.string_or("rolling_model", "none");
+  if (name == "none") return dem::RollingModel::none;
+  if (name == "cdt") return dem::RollingModel::cdt;
+  if (name == "epsd") return dem::RollingModel::epsd;
+  t.fail_at("rolling_model",
+            fmt::format("expected \"none\", \"cdt\" or \"epsd\", got \"{}\"", name));
+}
+
+dem::CoulombLimit read_coulomb_limit(const io::ConfigTable& t) {
+  const std::string name = t.string_or("coulomb_limit", "elastic");
+  if (name == "elastic") return dem::CoulombLimit::elastic;
+  if (name == "total") return dem::CoulombLimit::total;
+  t.fail_at("coulomb_limit", fmt::format("expected \"elastic\" or \"total\", got \"{}\"", name));
+}
+
+}  // namespace
+
+double smallest_rayleigh_time(const dem::ParticleStore& particles,
+                              const dem::MaterialTable& materials) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    dem::Material m = materials.material(particles.material[k]);
+    // A projectile's density is its own mass over its volume, not its material's.
+    m.density = particles.mass[k] / (4.0 / 3.0 * M_PI * std::pow(particles.radius[k], 3));
+    smallest = std::min(smallest, dem::rayleigh_time(m, particles.radius[k]));
+  }
+  return smallest;
+}
+
+double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time) {
+  const toml::node* node = simulation.node("dt");
+  if (node == nullptr)
+    simulation.fail_at("dt", "missing; expected a time step in seconds or \"auto\"");
+  if (auto text = node->value_exact<std::string>()) {
+    if (*text != "auto")
+      simulation.fail_at("dt", fmt::format("expected a number or \"auto\", got \"{}\"", *text));
+    if (!std::isfinite(rayleigh_time))
+      simulation.fail_at("dt", "\"auto\" needs at least one particle");
+    return kAutoStepFraction * rayleigh_time;
+  }
+  const double dt = simulation.number("dt");
+  if (!(dt > 0)) simulation.fail_at("dt", fmt::format("must be positive (got {})", dt));
+  const double limit = kStableFraction * rayleigh_time;
+  if (dt > limit)
+    simulation.fail_at(
+        "dt",
+        fmt::format("{} s is above the stability limit {:.4g} s ({} × the smallest "
+                    "Rayleigh time {:.4g} s); use at most that, or \"auto\" ({:.4g} s)",
+                    dt, limit, kStableFraction, rayleigh_time, kAutoStepFraction * rayleigh_time));
+  return dt;
+}
+
+void check_no_initial_overlaps(const dem::ParticleStore& particles,
+                               const std::vector<dem::Wall>& walls) {
+  const std::size_t n = particles.size();
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      Vec3 normal;
+      if (walls[w].gap(particles.position[k], normal) < particles.radius[k])
+        fail("particle {} overlaps wall {} at the start", particles.id[k], w);
+    }
+  // Hash grid of cell = largest diameter: each pair is checked in one of the 27 neighbour cells.
+  double largest = 0;
+  for (double r : particles.radius) largest = std::max(largest, r);
+  const double cell = 2 * largest;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
+  };
+  auto coords = [&](const Vec3& x) {
+    return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(x.x() / cell)),
+                                       static_cast<std::int64_t>(std::floor(x.y() / cell)),
+                                       static_cast<std::int64_t>(std::floor(x.z() / cell))};
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto c = coords(particles.position[k]);
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          auto it = grid.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second) {
+            const double reach = particles.radius[k] + particles.radius[j];
+            if ((particles.position[k] - particles.position[j]).squaredNorm() < reach * reach)
+              fail("particles {} and {} overlap at the start", particles.id[j], particles.id[k]);
+          }
+        }
+    grid[key(c[0], c[1], c[2])].push_back(k);
+  }
+}
+
+std::string content_hash(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("fnv1a64:{:016x}", h);
+}
+
+SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
+  const io::ConfigTable& root = document.root();
+  SimulationSpec spec;
+  spec.config_hash = content_hash(document.text());
+
+  std::vector<dem::Material> materials;
+  for (const io::ConfigTable* t : root.tables("materials")) {
+    dem::Material m = read_material(*t);
+    for (const auto& other : materials)
+      if (other.name == m.name)
+        t->fail_at("name", fmt::format("material '{}' is defined twice", m.name));
+    materials.push_back(m);
+  }
+  if (materials.empty())
+    root.fail_at("materials", "missing; define at least one [[materials]] table");
+  std::vector<dem::PairOverride> overrides;
+  for (const io::ConfigTable* t : root.tables("pairs"))
+    overrides.push_back(read_pair(*t, materials));
+  const io::ConfigTable& simulation = root.table("simulation");
+  spec.materials = dem::MaterialTable(materials, overrides, read_coulomb_limit(simulation));
+
+  for (const io::ConfigTable* t : root.tables("walls"))
+    spec.walls.push_back(read_wall(*t, materials));
+
+  std::int64_t id = 0;
+  for (const io::ConfigTable* t : root.tables("particles")) {
+    const double radius = t->number("radius");
+    if (!(radius > 0)) t->fail_at("radius", fmt::format("must be positive (got {})", radius));
+    const dem::MaterialId mat = material_named(*t, "material", materials);
+    const Vec3 x = t->vec3("position");
+    const Vec3 v = t->vec3_or("velocity", Vec3::Zero());
+    const Vec3 w = t->vec3_or("angular_velocity", Vec3::Zero());
+    if (auto mass = t->optional_number("mass")) {
+      if (!(*mass > 0)) t->fail_at("mass", fmt::format("must be positive (got {})", *mass));
+      spec.particles.add_with_mass(x, v, w, radius, *mass, mat, id);
+    } else {
+      spec.particles.add(x, v, w, radius, materials[mat].density, mat, id);
+    }
+    if (t->boolean_or("fixed", false)) spec.particles.fix(spec.particles.size() - 1);
+    ++id;
+  }
+  check_no_initial_overlaps(spec.particles, spec.walls);
+
+  spec.rayleigh_time = smallest_rayleigh_time(spec.particles, spec.materials);
+  spec.engine.dt = resolve_time_step(simulation, spec.rayleigh_time);
+  spec.duration = simulation.number("duration");
+  if (!(spec.duration > 0))
+    simulation.fail_at("duration", fmt::format("must be positive (got {})", spec.duration));
+  const std::int64_t seed = simulation.integer_or("seed", 0);
+  if (seed < 0) simulation.fail_at("seed", "must be >= 0");
+  spec.seed = static_cast<std::uint64_t>(seed);
+  spec.engine.rolling = read_rolling_model(simulation);
+  const bool any_rolling =
+      std::any_of(materials.begin(), materials.end(),
+                  [](const dem::Material& m) { return m.rolling_friction > 0; });
+  if (any_rolling && spec.engine.rolling == dem::RollingModel::none)
+    simulation.fail_at("rolling_model",
+                       "a material has rolling_friction > 0: choose \"cdt\" or \"epsd\"");
+
+  spec.engine.gravity = root.table("gravity").vec3("vector");
+
+  if (const io::ConfigTable* neighbor = root.optional_table("neighbor")) {
+    spec.engine.skin = neighbor->number_or("skin", 0.0);
+    spec.engine.large_skin = neighbor->number_or("large_skin", 0.0);
+    spec.engine.large_ratio = neighbor->number_or("large_ratio", spec.engine.large_ratio);
+    spec.engine.sort_particles = neighbor->boolean_or("sort", true);
+    if (spec.engine.skin < 0) neighbor->fail_at("skin", "must be >= 0 (0: automatic)");
+    if (!(spec.engine.large_ratio >= 1)) neighbor->fail_at("large_ratio", "must be >= 1");
+  }
+  if (const io::ConfigTable* output = root.optional_table("output")) {
+    const std::int64_t every = output->integer_or("particles_every", 0);
+    if (every < 0)
+      output->fail_at("particles_every", "must be >= 0 (0: first and last frame only)");
+    spec.output.particles_every = static_cast<std::uint64_t>(every);
+  }
+  return spec;
+}
+
+dem::Engine make_engine(const SimulationSpec& spec) {
+  return dem::Engine(spec.particles, spec.walls, spec.materials, spec.engine);
+}
+
+}  // namespace gdrag::scenario

@@ -1,0 +1,53 @@
+#pragma once
+// A simulation as a config describes it ([simulation], [gravity], [[materials]], [[pairs]],
+// [[walls]], [[particles]], [neighbor], [output]), validated, with the time step resolved, ready
+// to become a dem::Engine.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gdrag/dem/engine.hpp"
+#include "gdrag/io/config.hpp"
+
+namespace gdrag::scenario {
+
+// "auto" picks this fraction of the smallest Rayleigh time; a step above the stability limit
+// (kStableFraction × the smallest Rayleigh time) is refused.
+inline constexpr double kAutoStepFraction = 0.1;
+inline constexpr double kStableFraction = 0.5;
+
+struct OutputSpec {
+  std::uint64_t particles_every = 0;  // steps between particle frames; 0: first and last only
+};
+
+struct SimulationSpec {
+  double duration = 0.0;  // s
+  std::uint64_t seed = 0;
+  dem::EngineSettings engine;
+  dem::MaterialTable materials;
+  std::vector<dem::Wall> walls;
+  dem::ParticleStore particles;
+  OutputSpec output;
+  double rayleigh_time = 0.0;  // smallest over the particles, s
+  std::string config_hash;     // of the config text
+};
+
+// Reads the engine's part of a config. Checks every value; leaves unknown-key checking to the
+// caller (other readers may consume more tables of the same file).
+SimulationSpec read_simulation_spec(const io::ConfigDocument& document);
+
+// The smallest Rayleigh time of the particles in `spec`, and the step the config asked for.
+double smallest_rayleigh_time(const dem::ParticleStore& particles,
+                              const dem::MaterialTable& materials);
+double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time);
+
+// Refuses particles that overlap each other or a wall, naming the first such pair.
+void check_no_initial_overlaps(const dem::ParticleStore& particles,
+                               const std::vector<dem::Wall>& walls);
+
+// "fnv1a64:0123456789abcdef" of a text.
+std::string content_hash(const std::string& text);
+
+dem::Engine make_engine(const SimulationSpec& spec);
+
+}  // namespace gdrag::scenario

@@ -1,0 +1,3 @@
+gdrag_add_test(dem
+  SOURCES chung_ooi_test.cpp conservation_test.cpp neighbor_test.cpp material_test.cpp
+  DEPENDS gdrag_scenario)
