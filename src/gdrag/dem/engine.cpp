@@ -378,8 +378,8 @@ void Engine::refresh_large_list(LargeList& list, const std::vector<std::uint32_t
 
 // The contact point lies mid-way through the overlap: the lever arms R − δ/2 add up to the
 // distance of the centres, so contact torques conserve angular momentum exactly.
-ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, const Vec3& normal,
-                                      double overlap) const {
+inline ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, const Vec3& normal,
+                                             double overlap) const {
   const double ri = p_.radius[i];
   const double rj = p_.radius[j];
   ContactGeometry g;
@@ -394,7 +394,8 @@ ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, const Ve
   return g;
 }
 
-ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal, double overlap) const {
+inline ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal,
+                                             double overlap) const {
   ContactGeometry g;
   g.normal = normal;
   g.overlap = overlap;

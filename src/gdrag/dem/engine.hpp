@@ -131,9 +131,10 @@ class Engine {
   void large_forces();
   template <RollingModel kRolling>
   void large_extra_forces();
-  ContactGeometry pair_geometry(std::uint32_t i, std::uint32_t j, const Vec3& normal,
-                                double overlap) const;
-  ContactGeometry wall_geometry(std::uint32_t i, const Vec3& normal, double overlap) const;
+  [[gnu::always_inline]] ContactGeometry pair_geometry(std::uint32_t i, std::uint32_t j,
+                                                       const Vec3& normal, double overlap) const;
+  [[gnu::always_inline]] ContactGeometry wall_geometry(std::uint32_t i, const Vec3& normal,
+                                                       double overlap) const;
 
   ParticleStore p_;
   std::vector<Wall> walls_;

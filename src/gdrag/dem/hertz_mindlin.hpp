@@ -35,9 +35,11 @@ struct ContactForce {
   double normal_force;  // signed normal magnitude (slightly negative at the end of a contact)
 };
 
+// Always inlined: it is the innermost loop body of every force evaluation.
 template <RollingModel kRolling>
-inline ContactForce hertz_mindlin(const PairConstants& p, const ContactGeometry& g, double dt,
-                                  ContactHistory& history) {
+[[gnu::always_inline]] inline ContactForce hertz_mindlin(const PairConstants& p,
+                                                         const ContactGeometry& g, double dt,
+                                                         ContactHistory& history) {
   const Vec3& n = g.normal;
   const double sqrt_rd = std::sqrt(g.effective_radius * g.overlap);
   const double k_n = (4.0 / 3.0) * p.e_star * sqrt_rd;

@@ -1,3 +1,3 @@
 gdrag_add_part(scenario
-  SOURCES simulation_spec.cpp run.cpp
+  SOURCES simulation_spec.cpp packing_file.cpp run.cpp
   DEPENDS gdrag_dem gdrag_io)

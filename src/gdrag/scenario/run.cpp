@@ -40,6 +40,28 @@ int use_threads(int threads) {
   return omp_get_max_threads();
 }
 
+BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, std::uint64_t warmup,
+                             int threads) {
+  BenchResult result;
+  result.threads = use_threads(threads);
+  dem::Engine engine = make_engine(spec);
+  engine.run(warmup);
+  const dem::NeighborStats before = engine.neighbor_stats();
+  const auto start = std::chrono::steady_clock::now();
+  engine.run(steps);
+  result.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.particles = engine.particles().size();
+  result.steps = steps;
+  result.particle_steps_per_second =
+      static_cast<double>(steps * result.particles) / result.wall_time;
+  result.neighbors = engine.neighbor_stats();
+  result.neighbors.rebuilds -= before.rebuilds;
+  result.neighbors.large_refreshes -= before.large_refreshes;
+  result.contacts = engine.contact_count();
+  return result;
+}
+
 RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) {
   const int threads = use_threads(options.threads);
   io::ensure_directory(options.out_dir);

@@ -28,6 +28,21 @@ inline constexpr const char* kParticleColumns = "step,time,id,x,y,z,vx,vy,vz,wx,
 
 RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options);
 
+struct BenchResult {
+  std::size_t particles = 0;
+  std::uint64_t steps = 0;
+  int threads = 0;
+  double wall_time = 0.0;
+  double particle_steps_per_second = 0.0;
+  dem::NeighborStats neighbors;
+  std::size_t contacts = 0;
+};
+
+// Sets the configured state up, runs `warmup` steps untimed (as the peers' inputs do), then
+// times `steps` steps.
+BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, std::uint64_t warmup,
+                             int threads);
+
 // Sets OpenMP's thread count (0 keeps the default) and returns the count in use.
 int use_threads(int threads);
 

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/scenario/packing_file.hpp"
 
 namespace gdrag::scenario {
 namespace {
@@ -236,6 +237,12 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
     ++id;
   }
   check_no_initial_overlaps(spec.particles, spec.walls);
+  // A packing from a file is settled: its grains touch each other and the walls by design.
+  if (const io::ConfigTable* bed = root.optional_table("bed")) {
+    const dem::MaterialId mat = material_named(*bed, "material", materials);
+    const std::filesystem::path file = document.resolve(bed->string("from"));
+    read_packing_csv(file, mat, materials[mat].density, id, spec.particles);
+  }
 
   spec.rayleigh_time = smallest_rayleigh_time(spec.particles, spec.materials);
   spec.engine.dt = resolve_time_step(simulation, spec.rayleigh_time);

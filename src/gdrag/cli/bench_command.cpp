@@ -1,0 +1,40 @@
+#include <fmt/format.h>
+
+#include "gdrag/cli/cli_support.hpp"
+#include "gdrag/io/config.hpp"
+#include "gdrag/scenario/run.hpp"
+#include "gdrag/scenario/simulation_spec.hpp"
+
+namespace gdrag::cli {
+
+void add_bench_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand(
+      "bench", "Time N steps of a config's state (last line: particle-steps/s: X)");
+  struct Options {
+    std::string config;
+    std::uint64_t steps = 2000;
+    std::uint64_t warmup = 200;
+    int threads = 0;
+  };
+  auto o = std::make_shared<Options>();
+  command->add_option("config", o->config, "The config (TOML) whose initial state is timed")
+      ->required();
+  command->add_option("--steps", o->steps, "Timed steps")->capture_default_str();
+  command->add_option("--warmup", o->warmup, "Untimed steps first")->capture_default_str();
+  command->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
+  set_action(*command, [o] {
+    const io::ConfigDocument document = io::ConfigDocument::load(o->config);
+    const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
+    document.root().reject_unknown_keys();
+    const scenario::BenchResult r =
+        scenario::bench_simulation(spec, o->steps, o->warmup, o->threads);
+    fmt::print("gdrag bench: {} particles, {} steps after {} warm-up, {} threads, dt = {:.4g} s\n",
+               r.particles, r.steps, o->warmup, r.threads, spec.engine.dt);
+    fmt::print(
+        "  {:.3f} s wall time; {} list rebuilds, {} large-list refreshes; {} contacts at the end\n",
+        r.wall_time, r.neighbors.rebuilds, r.neighbors.large_refreshes, r.contacts);
+    fmt::print("particle-steps/s: {:.4g}\n", r.particle_steps_per_second);
+  });
+}
+
+}  // namespace gdrag::cli
