@@ -50,10 +50,14 @@ void plot_cavity(const Cavity& cavity, const std::vector<std::filesystem::path>&
       fmt::format("t = {:.4g} s, cavity where φ < {:g}", cavity.time, cavity.threshold);
   std::string cone_plot;
   if (cone.valid) {
+    // The cone's two sides, from the projectile's centre (or the apex, if higher) to the surface.
     const double top = kMillimetre * cavity.surface_z;
     const double apex = kMillimetre * cone.apex_z;
-    const double radius = cone.tan_half_angle * (top - apex);
-    script += io::gnuplot_datablock("cone", {{-radius, top}, {0.0, apex}, {radius, top}});
+    const double bottom = std::max(apex, kMillimetre * cavity.projectile_position.z());
+    const double r_top = cone.tan_half_angle * (top - apex);
+    const double r_bottom = cone.tan_half_angle * (bottom - apex);
+    script += io::gnuplot_datablock(
+        "cone", {{-r_top, top}, {-r_bottom, bottom}, {}, {r_bottom, bottom}, {r_top, top}});
     cone_plot = ", $cone using 1:2 with lines lw 2 lc rgb '#d62728' title 'fitted cone'";
     title += fmt::format(": α = {:.1f} ± {:.1f}°", cone.opening_angle * 180.0 / std::numbers::pi,
                          cone.opening_angle_error * 180.0 / std::numbers::pi);
