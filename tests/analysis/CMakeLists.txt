@@ -1,0 +1,3 @@
+gdrag_add_test(analysis
+  SOURCES drag_law_test.cpp drag_fit_test.cpp
+  DEPENDS gdrag_analysis)
