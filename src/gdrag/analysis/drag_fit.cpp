@@ -131,6 +131,35 @@ DragFitBootstrap run_bootstrap(const DragFitData& data, const DragFitOptions& op
   return result;
 }
 
+// A start from the integrated law, which is linear in its parameters:
+//   (m/2) v² − m g (z − z0) = (m/2) v0² − γ ∫ v² dz − κ (z² − z0²)/2.
+// The integral is a trapezoid sum over the samples; noise makes this biased but close enough for
+// the solver to start in the right valley.
+Parameters linearised_start(const DragFitData& data, const DragFitOptions& options) {
+  const std::size_t n = data.depth.size();
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(n), options.fit_kappa ? 3 : 2);
+  Eigen::VectorXd values(static_cast<Eigen::Index>(n));
+  double integral = 0.0;
+  double previous_z = data.entry_depth, previous_u = data.speed.front() * data.speed.front();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double z = data.depth[i], u = data.speed[i] * data.speed[i];
+    integral += 0.5 * (u + previous_u) * (z - previous_z);
+    previous_z = z;
+    previous_u = u;
+    const auto row = static_cast<Eigen::Index>(i);
+    values(row) = 0.5 * data.mass * u - data.mass * data.gravity * (z - data.entry_depth);
+    design(row, 0) = 1.0;
+    design(row, 1) = -integral;
+    if (options.fit_kappa) design(row, 2) = -0.5 * (z * z - data.entry_depth * data.entry_depth);
+  }
+  const LinearFit fit = weighted_least_squares(design, values);
+  Parameters start{fit.coefficients(1), options.fit_kappa ? fit.coefficients(2) : 0.0,
+                   std::sqrt(std::max(2.0 * fit.coefficients(0) / data.mass, 1e-12))};
+  if (!(start.gamma > 0.0))
+    start.gamma = options.initial_gamma > 0.0 ? options.initial_gamma : data.mass;
+  return start;
+}
+
 }  // namespace
 
 DragFit fit_drag_law(const DragFitData& data, const DragFitOptions& options) {
@@ -138,14 +167,7 @@ DragFit fit_drag_law(const DragFitData& data, const DragFitOptions& options) {
   const std::size_t parameters = options.fit_kappa ? 3 : 2;
   if (n <= parameters + 1 || data.speed.size() != n)
     fail("drag-law fit: {} points are too few for {} parameters", n, parameters);
-  double span = 0.0;
-  for (double z : data.depth) span = std::max(span, z - data.entry_depth);
-  Parameters start{
-      options.initial_gamma > 0.0 ? options.initial_gamma : data.mass / std::max(span, 1e-6), 0.0,
-      std::max(data.speed.front(), 1e-6)};
-  if (options.fit_kappa && data.gravity > 0.0)
-    start.kappa = data.mass * data.gravity / std::max(span, 1e-6);
-
+  const Parameters start = linearised_start(data, options);
   SpeedProblem problem(data, data.speed, start, options.fit_kappa);
   const ceres::Solver::Summary summary = problem.solve();
   if (!summary.IsSolutionUsable())

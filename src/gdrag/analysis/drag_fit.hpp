@@ -22,7 +22,7 @@ struct DragFitData {
 
 struct DragFitOptions {
   bool fit_kappa = false;
-  double initial_gamma = 0.0;  // > 0: where the solver starts (e.g. from C_gd ≈ 1.2)
+  double initial_gamma = 0.0;  // > 0: a fallback start when the linearised one fails
   std::size_t bootstrap = 0;   // resamples; 0: none
   std::uint64_t seed = 1;
 };
