@@ -33,7 +33,7 @@ TEST(TrajectoryAnalysis, OnsetFallsOnTheEntrySample) {
     const double entry = t.meta.extra["synthetic"]["entry_time"].get<double>();
     EXPECT_EQ(a.onset.method, with_acceleration ? "acceleration" : "velocity");
     // From the acceleration the jump is immediate; the speed deficit needs a few samples to grow
-    // beyond 5σ, and the back-walk to 1σ recovers all but about 2 of them.
+    // beyond 5σ, and the back-walk to 2σ recovers all but about 2 of them.
     EXPECT_NEAR(a.onset.time, entry, (with_acceleration ? 0.5 : 3.5) / spec.sample_rate);
   }
 }

@@ -105,7 +105,7 @@ Onset detect_onset(const VerticalMotion& motion, double gravity, const OnsetOpti
     run = signal[i] > onset.threshold ? run + 1 : 0;
     if (run < options.sustain) continue;
     std::size_t first = i + 1 - run;
-    while (first > 0 && signal[first - 1] > onset.noise) --first;
+    while (first > 0 && signal[first - 1] > 2.0 * onset.noise) --first;
     onset.index = first;
     onset.time = motion.time[first];
     return onset;

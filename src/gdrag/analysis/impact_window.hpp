@@ -42,7 +42,7 @@ struct Onset {
 
 // z = 0 where the drag first shows: with a force or acceleration column, where the drag
 // deceleration (az + g; 0 in free flight) first exceeds the threshold for `sustain` samples, then
-// back to the last sample within 1σ of free flight; without one, the same on the speed deficit
+// back to the last sample within 2σ of free flight; without one, the same on the speed deficit
 // against free flight (v0 + g t − v), whose level is fixed by the first samples. The noise comes
 // from successive differences of the first 5 % of samples (at least 8). UserError when there is
 // no such departure: the projectile never reaches the bed.

@@ -1,0 +1,58 @@
+#pragma once
+// The cross-run laws of the paper, fitted over many analysed trajectories:
+//   C_gd against v0 per (g̃, ρ_b) (mean in microgravity, C'_gd = k/v0 + C∞ with gravity),
+//   the effective-stress slope over all g̃ = 0 runs (Fig. 4),
+//   F_p/ρ_b = w (v0/v_b)^β per g̃ (Fig. 5).
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gdrag/analysis/statistics.hpp"
+#include "gdrag/analysis/trajectory_analysis.hpp"
+
+namespace gdrag::analysis {
+
+// One analysed run with its labels (from run.json); `analysis` is empty when it failed.
+struct RunRecord {
+  std::string name;  // the folder's name unless run.json has "label"
+  std::string material, bed;
+  double g_tilde = 0.0;  // gravity in units of Earth's
+  std::optional<TrajectoryAnalysis> analysis;
+  std::string error;  // why it failed
+};
+
+struct ScalingOptions {
+  double microgravity_g_tilde = 0.01;  // g̃ below this counts as microgravity (*assumed*)
+  double peak_reference_speed = 1.0;   // v_b, m/s (the paper leaves it open; *assumed*)
+};
+
+struct DragGroup {
+  double g_tilde = 0.0, bulk_density = 0.0;
+  std::vector<std::size_t> runs;      // indices into the run list
+  MeanValue cgd;                      // weighted by the fits' errors
+  std::optional<Line> inverse_speed;  // C'_gd = slope/v0 + intercept: slope = k, intercept = C∞
+};
+
+struct PeakLaw {
+  double g_tilde = 0.0;
+  double beta = 0.0, beta_err = 0.0;
+  double w = 0.0, w_err = 0.0;  // F_p/ρ_b at v0 = v_b, N m³/kg
+  std::size_t points = 0;
+};
+
+struct ScalingLaws {
+  std::vector<DragGroup> groups;      // sorted by g̃, then ρ_b
+  std::optional<MeanValue> k, c_inf;  // averages of the groups' inverse-speed fits (g̃ > 0)
+  std::optional<Line> stress_through_zero, stress_free;  // all microgravity runs pooled
+  std::size_t stress_points = 0;
+  std::vector<PeakLaw> peaks;  // one per g̃
+  double peak_reference_speed = 1.0;
+};
+
+// Groups need no minimum; a line needs 3 runs (2 for the mean), else it is left empty.
+ScalingLaws fit_scaling_laws(const std::vector<RunRecord>& runs, const ScalingOptions& options);
+
+bool is_microgravity(double g_tilde, const ScalingOptions& options);
+
+}  // namespace gdrag::analysis

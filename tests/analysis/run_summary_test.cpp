@@ -1,0 +1,79 @@
+// The cross-run laws on a synthetic campaign whose answers are known.
+#include "gdrag/analysis/run_summary.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "gdrag/analysis/synthetic.hpp"
+#include "gdrag/io/gnuplot.hpp"
+#include "support/test_support.hpp"
+
+namespace gdrag::analysis {
+namespace {
+
+// Microgravity runs with C_gd = 1.2 and 1 g runs with C'_gd = 2.1/v0 + 1.3 (κ = 3 N/m).
+std::vector<std::filesystem::path> write_campaign(const test::TempDir& dir) {
+  std::vector<std::filesystem::path> runs;
+  int seed = 1;
+  for (double g_tilde : {0.0, 1.0})
+    for (double v0 : {0.9, 1.3, 1.7, 2.1}) {
+      SyntheticImpact spec;
+      spec.gravity = 9.81 * g_tilde;
+      spec.v0 = v0;
+      const double cgd = g_tilde > 0 ? 2.1 / v0 + 1.3 : 1.2;
+      spec.gamma = gamma_from_cgd(cgd, spec.bulk_density, spec.diameter);
+      spec.kappa = g_tilde > 0 ? 3.0 : 0.0;
+      spec.noise = {1e-5, 0.002, 0.05};
+      spec.seed = seed++;
+      const auto run = dir / fmt::format("g{}_v{}", g_tilde, v0);
+      std::filesystem::create_directories(run);
+      io::write_trajectory(run / "trajectory.csv", synthesize_drag_trajectory(spec));
+      test::write_text(run / "run.json",
+                       fmt::format(R"({{"g_tilde": {}, "material": "P9230"}})", g_tilde));
+      runs.push_back(run);
+    }
+  return runs;
+}
+
+TEST(RunSummary, RecoversThePaperLawsFromASyntheticCampaign) {
+  test::TempDir dir;
+  SummaryOptions options;
+  options.figures = io::gnuplot_available();
+  const Summary s = summarize_runs(write_campaign(dir), options, dir / "out");
+  ASSERT_EQ(s.runs.size(), 8u);
+  ASSERT_EQ(s.laws.groups.size(), 2u);
+  const DragGroup& micro = s.laws.groups[0];
+  EXPECT_NEAR(micro.cgd.mean, 1.2, 4 * micro.cgd.error);  // 4σ of the weighted mean
+  ASSERT_TRUE(s.laws.k && s.laws.c_inf);
+  EXPECT_NEAR(s.laws.k->mean, 2.1, 4 * s.laws.k->error);
+  EXPECT_NEAR(s.laws.c_inf->mean, 1.3, 4 * s.laws.c_inf->error);
+  ASSERT_TRUE(s.laws.stress_through_zero);
+  // F/A = C_gd ρ_b v² exactly at g = 0; the acceleration noise (0.05 m/s²) spreads the points.
+  EXPECT_NEAR(s.laws.stress_through_zero->slope, 1.2, 4 * s.laws.stress_through_zero->slope_err);
+  ASSERT_FALSE(s.laws.peaks.empty());
+  // With no entry transient the peak is the entry drag C_gd ρ_b A v0²: β = 2, w = C_gd A v_b²
+  // (2 % allows for the 2 ms smoothing of a force that falls ≈ 1 %/ms at v0 = 2 m/s).
+  EXPECT_NEAR(s.laws.peaks[0].beta, 2.0, 0.04);
+  EXPECT_NEAR(s.laws.peaks[0].w, 1.2 * 8.0425e-4, 0.02 * 1.2 * 8.0425e-4);
+  for (const char* name : {"summary.csv", "summary.md", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
+  if (options.figures) {
+    for (const char* name : {"fig2_vz.png", "fig3_cgd.svg", "fig4_stress.png", "fig5_peak.svg"})
+      EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
+  }
+}
+
+TEST(RunSummary, AFailedRunIsReportedNotFatal) {
+  test::TempDir dir;
+  std::vector<std::filesystem::path> runs = write_campaign(dir);
+  test::write_text(runs[0] / "trajectory.csv", "time,x,y,z\n0,0,0,1\n");
+  SummaryOptions options;
+  options.figures = false;
+  const Summary s = summarize_runs(runs, options, dir / "out");
+  EXPECT_FALSE(s.runs[0].analysis);
+  EXPECT_NE(s.runs[0].error.find("too few"), std::string::npos) << s.runs[0].error;
+  EXPECT_NE(test::read_text(dir / "out" / "summary.csv").find("failed"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gdrag::analysis
