@@ -1,5 +1,7 @@
 #include "gdrag/analysis/figures.hpp"
 
+#include <string_view>
+
 #include <fmt/format.h>
 
 #include "gdrag/io/gnuplot.hpp"
@@ -34,6 +36,16 @@ std::string gnuplot_quote(const std::string& text) {
   return quoted + "\"";
 }
 
+std::string gnuplot_plain(const std::string& text) {
+  std::string escaped;
+  for (char c : text) {
+    // In a double-quoted string "\\_" reaches enhanced text as \_, a literal underscore.
+    if (std::string_view("_^{}@&~").find(c) != std::string_view::npos) escaped += "\\";
+    escaped += c;
+  }
+  return gnuplot_quote(escaped);
+}
+
 void plot_fit(const TrajectoryAnalysis& a, const std::vector<std::filesystem::path>& outputs) {
   std::vector<std::vector<double>> data, residuals;
   for (std::size_t k = 0; k < a.window.indices.size(); ++k) {
@@ -59,7 +71,7 @@ void plot_fit(const TrajectoryAnalysis& a, const std::vector<std::filesystem::pa
       "set ylabel 'residual (m/s)'\nunset key\n"
       "plot $residuals using 1:2 with points pt 7 ps 0.3 lc rgb '#5080c0', 0 lc rgb '#404040'\n"
       "unset multiplot\n",
-      gnuplot_quote(a.source), gnuplot_quote(label));
+      gnuplot_plain(a.source), gnuplot_quote(label));
   io::render_gnuplot(script, outputs);
 }
 

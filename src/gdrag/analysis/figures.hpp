@@ -28,5 +28,7 @@ void plot_prediction(const DragMotion& motion, const std::string& title,
 
 // gnuplot's string quoting for titles and labels.
 std::string gnuplot_quote(const std::string& text);
+// The same for text shown as it is (file and run names): no sub- or superscripts.
+std::string gnuplot_plain(const std::string& text);
 
 }  // namespace gdrag::analysis

@@ -117,7 +117,7 @@ std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws&
     if (rows.empty()) continue;
     script += io::gnuplot_datablock(fmt::format("s{}", i), thin_rows(rows, kPointsPerCurve));
     plots += fmt::format("{}$s{} using 1:2 with points pt 7 ps 0.4 lc {} title {}",
-                         plots.empty() ? "" : ", ", i, i % 8 + 1, gnuplot_quote(runs[i].name));
+                         plots.empty() ? "" : ", ", i, i % 8 + 1, gnuplot_plain(runs[i].name));
   }
   if (laws.stress_through_zero)
     plots += fmt::format(
