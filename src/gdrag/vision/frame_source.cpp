@@ -68,7 +68,7 @@ bool is_image_extension(const std::string& extension) {
 }
 
 struct NumberedFile {
-  std::string pattern;  // e.g. "frame_####.png", to tell sequences apart
+  std::string pattern;  // e.g. "frame_<n>.png", to tell sequences apart (zero padding or not)
   long number = 0;
   fs::path path;
 };
@@ -82,9 +82,8 @@ std::optional<NumberedFile> numbered_image(const fs::path& path) {
   }
   const std::size_t digits = stem.size() - digits_begin;
   if (digits == 0 || digits > 12) return std::nullopt;
-  return NumberedFile{
-      stem.substr(0, digits_begin) + std::string(digits, '#') + path.extension().string(),
-      std::stol(stem.substr(digits_begin)), path};
+  return NumberedFile{stem.substr(0, digits_begin) + "<n>" + path.extension().string(),
+                      std::stol(stem.substr(digits_begin)), path};
 }
 
 class ImageSequence final : public FrameSource {

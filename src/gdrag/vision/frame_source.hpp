@@ -34,7 +34,7 @@ class FrameSource {
   virtual std::optional<Frame> next() = 0;
   // Frame numbers absent from a numbered sequence (always empty for a video).
   virtual std::vector<long> missing_frames() const = 0;
-  // "N images NAME####.png in DIR" or "video FILE", for the summary.
+  // "N images NAME<n>.png in DIR" or "video FILE", for the summary.
   virtual std::string description() const = 0;
 };
 

@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kMinRadiusPx = 4.0;       // below this the rim has too few pixels to fit
 constexpr double kRadiusTolerance = 0.1;   // Hough's radius bounds: ±10 % of the known radius
-constexpr double kSmoothingSigmaPx = 1.0;  // suppresses pixel noise before edges are located
+constexpr double kSmoothingSigmaPx = 0.7;  // against pixel noise; more pulls shaded edges inward
 constexpr long kMaxCoastFrames = 5;        // a prediction older than this is dropped
 constexpr std::size_t kMaxHoughGuesses = 3;
 
