@@ -48,7 +48,8 @@ TEST(CircleFit, HalfBuriedSphereIsFittedOnItsVisibleArc) {
   // The visible arc above the line y = surface − 1.5 px: acos((0.3 R + 1.5) / R) / π ≈ 0.39.
   EXPECT_NEAR(fit->score, 0.39, 0.05);
   // No edge point is taken from the surface line or the bed below it.
-  for (const EdgePoint& p : find_edge_points(edges, truth, kRadius, 2.5, kSurfaceY)) {
+  for (const EdgePoint& p :
+       find_edge_points(edges, truth, kRadius, 2.5, ray_count(kRadius), kSurfaceY)) {
     EXPECT_LT(p.position.y, kSurfaceY - 1.5);
   }
 }
@@ -61,10 +62,23 @@ TEST(CircleFit, BlankImageGivesNoFit) {
 TEST(CircleFit, RaysLeavingTheImageAreLeftOut) {
   const cv::Point2d truth(20.4, 80.0);  // the left 12 px of the disk are outside
   const EdgeImage edges = rendered(truth, std::nullopt);
-  const auto points = find_edge_points(edges, truth, kRadius, 2.5, std::nullopt);
+  const auto points =
+      find_edge_points(edges, truth, kRadius, 2.5, ray_count(kRadius), std::nullopt);
   for (const EdgePoint& p : points) EXPECT_GE(p.position.x, 0.0);
   const auto fit = refine_circle(edges, truth, {kRadius, 8, std::nullopt});
   ASSERT_TRUE(fit);
   EXPECT_LT(fit->score, 0.9);
   EXPECT_LT(cv::norm(fit->centre - truth), 0.2);
+}
+
+TEST(CircleFit, WholeRimIsFoundWithANominalRadiusAFewPercentOff) {
+  const cv::Point2d truth(80.37, 61.81);
+  const EdgeImage edges = rendered(truth, std::nullopt);
+  for (double nominal : {0.95 * kRadius, 1.05 * kRadius}) {
+    const auto fit =
+        refine_circle(edges, truth + cv::Point2d(1.0, 1.0), {nominal, 8, std::nullopt});
+    ASSERT_TRUE(fit) << nominal;
+    EXPECT_LT(cv::norm(fit->centre - truth), 0.1) << nominal;  // as with the right radius
+    EXPECT_NEAR(fit->radius_px, kRadius, 0.3) << nominal;      // measured, not the nominal
+  }
 }

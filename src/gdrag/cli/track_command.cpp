@@ -4,6 +4,7 @@
 #include "gdrag/cli/cli_support.hpp"
 
 #ifdef GDRAG_HAVE_OPENCV
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -38,6 +39,8 @@ struct TrackOptions {
   std::vector<double> surface_y;
 };
 
+constexpr double kRadiusMismatch = 0.02;  // a larger one points at a wrong scale
+
 std::string frame_list(const std::vector<long>& frames) {
   constexpr std::size_t kShown = 10;
   if (frames.size() <= kShown) return fmt::format("{}", fmt::join(frames, ", "));
@@ -62,12 +65,21 @@ void run(TrackOptions& options) {
   io::write_trajectory(out / "trajectory.csv", vision::track_trajectory(result, settings));
   overlay.write(out / "overlay.png");
 
-  double radius_sum = 0.0;
-  for (const auto& frame : result.tracked) radius_sum += frame.fit.radius_px;
+  const double measured_px = vision::median_rim_radius(result);
   fmt::print(
       "{}: tracked {} of {} frames read; rim radius measured {:.2f} px (nominal {:.2f} px)\n",
-      result.source, result.tracked.size(), result.frames_read,
-      radius_sum / static_cast<double>(result.tracked.size()), settings.radius_px());
+      result.source, result.tracked.size(), result.frames_read, measured_px, settings.radius_px());
+  if (std::abs(measured_px / settings.radius_px() - 1) > kRadiusMismatch) {
+    fmt::print(
+        "note: the measured rim radius is {:+.1f} % off --radius x --scale: check the scale\n",
+        100 * (measured_px / settings.radius_px() - 1));
+  }
+  if (!settings.surface_y_px && vision::partly_hidden_frames(result) > 0) {
+    fmt::print(
+        "note: {} frames show only part of the rim; give --surface-y (the bed surface's row) "
+        "for accurate centres there\n",
+        vision::partly_hidden_frames(result));
+  }
   if (!result.missing.empty()) {
     fmt::print("missing from the numbering (left out): {}\n", frame_list(result.missing));
   }

@@ -121,11 +121,10 @@ EdgeImage make_edge_image(const cv::Mat& gray, double smoothing_px) {
 }
 
 std::vector<EdgePoint> find_edge_points(const EdgeImage& edges, cv::Point2d centre,
-                                        double radius_px, double half_width,
+                                        double radius_px, double half_width, int rays,
                                         std::optional<double> hidden_below_y) {
   // The surface line is an edge of its own, spread over about a pixel by the smoothing.
   const double last_visible_y = hidden_below_y.value_or(edges.gradient_x.rows) - kSurfaceMarginPx;
-  const int rays = ray_count(radius_px);
   const double r_min = std::max(1.0, radius_px - half_width);
   const double r_max = radius_px + half_width;
   std::vector<EdgePoint> points;
@@ -173,19 +172,21 @@ std::optional<CircleFit> fit_fixed_radius(const std::vector<EdgePoint>& points, 
   CircleFit fit;
   fit.centre = centre;
   std::vector<bool> accepted(rays, false);
-  double distance_sum = 0.0;
+  std::vector<double> distances;
   double squared_residual_sum = 0.0;
   for (const EdgePoint& point : points) {
     const double distance = cv::norm(point.position - centre);
     const double residual = distance - radius_px;
     if (std::abs(residual) >= tolerance_px) continue;
-    accepted[point.ray] = true;
-    distance_sum += distance;
+    accepted.at(point.ray) = true;
+    distances.push_back(distance);
     squared_residual_sum += residual * residual;
-    ++fit.accepted_points;
   }
+  fit.accepted_points = static_cast<int>(distances.size());
   if (fit.accepted_points < 5) return std::nullopt;
-  fit.radius_px = distance_sum / fit.accepted_points;
+  // The median: robust to the few texture points that the wide first pass lets through.
+  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+  fit.radius_px = distances[distances.size() / 2];
   fit.rms_px = std::sqrt(squared_residual_sum / fit.accepted_points);
   fit.score = longest_arc(accepted);
   return fit;
@@ -197,12 +198,16 @@ std::optional<CircleFit> refine_circle(const EdgeImage& edges, cv::Point2d guess
   const int rays = ray_count(radius);
   const double wide = std::max(settings.search_px, kNarrowHalfWidth);
   auto coarse =
-      fit_fixed_radius(find_edge_points(edges, guess, radius, wide, settings.hidden_below_y), guess,
-                       radius, wide, rays);
+      fit_fixed_radius(find_edge_points(edges, guess, radius, wide, rays, settings.hidden_below_y),
+                       guess, radius, wide, rays);
   if (!coarse) return std::nullopt;
-  return fit_fixed_radius(
-      find_edge_points(edges, coarse->centre, radius, kNarrowHalfWidth, settings.hidden_below_y),
-      coarse->centre, radius, kNarrowTolerance, rays);
+  // Where the whole rim is seen its radius is measured, not assumed: a nominal radius a few
+  // per cent off (the scale's calibration) would otherwise put every edge outside the narrow
+  // tolerance. A partial arc cannot tell radius from centre, so there it stays fixed.
+  const double narrow_radius = coarse->score == 1.0 ? coarse->radius_px : radius;
+  return fit_fixed_radius(find_edge_points(edges, coarse->centre, narrow_radius, kNarrowHalfWidth,
+                                           rays, settings.hidden_below_y),
+                          coarse->centre, narrow_radius, kNarrowTolerance, rays);
 }
 
 }  // namespace gdrag::vision

@@ -25,7 +25,7 @@ struct EdgePoint {
 
 struct CircleFit {
   cv::Point2d centre;      // px
-  double radius_px = 0.0;  // mean distance of the accepted edge points from the centre
+  double radius_px = 0.0;  // median distance of the accepted edge points from the centre
   double score = 0.0;      // longest arc of accepted edge points, fraction of the circumference
   double rms_px = 0.0;     // RMS distance of the accepted edge points from the fitted circle
   int accepted_points = 0;
@@ -42,21 +42,22 @@ struct CircleFitSettings {
 // The rays through the annulus: one per pixel of circumference, at least 32.
 int ray_count(double radius_px);
 
-// Along each ray from `centre`, the strongest intensity step within `half_width` px of the
-// radius, located to sub-pixel by the centroid of the intensity derivative around its peak.
-// Rays that leave the image or cross no step, and points at or below `hidden_below_y`, are left
-// out.
+// Along each of `rays` rays from `centre`, the strongest intensity step within `half_width` px
+// of the radius, located to sub-pixel by a parabola through the radial gradient's peak. Rays
+// that leave the image or cross no step, and points on or below `hidden_below_y`, are left out.
 std::vector<EdgePoint> find_edge_points(const EdgeImage& edges, cv::Point2d centre,
-                                        double radius_px, double half_width,
+                                        double radius_px, double half_width, int rays,
                                         std::optional<double> hidden_below_y);
 
 // Least-squares centre of `points` for a circle of the given radius, starting at `guess`, with
 // points further than `tolerance_px` from the circle given no weight. Nothing when too few
-// points carry weight.
+// points carry weight. `rays` is the count the points were found with.
 std::optional<CircleFit> fit_fixed_radius(const std::vector<EdgePoint>& points, cv::Point2d guess,
                                           double radius_px, double tolerance_px, int rays);
 
 // Both steps, first with a wide annulus around `guess`, then a narrow one around the result.
+// Where the first pass sees the whole rim, the second uses the rim's measured radius instead of
+// the given one (a whole rim pins the centre either way; a partial arc needs the radius).
 std::optional<CircleFit> refine_circle(const EdgeImage& edges, cv::Point2d guess,
                                        const CircleFitSettings& settings);
 

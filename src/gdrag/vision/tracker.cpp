@@ -97,6 +97,19 @@ std::vector<cv::Point2d> hough_centres(const cv::Mat& smoothed, double radius_px
   return centres;
 }
 
+double median_rim_radius(const TrackResult& result) {
+  std::vector<double> radii;
+  for (const TrackedFrame& frame : result.tracked) radii.push_back(frame.fit.radius_px);
+  if (radii.empty()) return 0.0;
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  return radii[radii.size() / 2];
+}
+
+long partly_hidden_frames(const TrackResult& result) {
+  return std::count_if(result.tracked.begin(), result.tracked.end(),
+                       [](const TrackedFrame& frame) { return frame.fit.score < 1.0; });
+}
+
 TrackResult track(FrameSource& source, const TrackSettings& settings, OverlayStrip* overlay) {
   settings.check();
   const double radius_px = settings.radius_px();

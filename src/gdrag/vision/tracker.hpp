@@ -57,6 +57,11 @@ struct TrackResult {
 TrackResult track(FrameSource& source, const TrackSettings& settings,
                   OverlayStrip* overlay = nullptr);
 
+// The median measured rim radius of the tracked frames, px (nothing tracked: 0).
+double median_rim_radius(const TrackResult& result);
+// How many tracked frames saw less than the whole rim.
+long partly_hidden_frames(const TrackResult& result);
+
 // The centres HoughCircles finds in a smoothed CV_32F frame, strongest first.
 std::vector<cv::Point2d> hough_centres(const cv::Mat& smoothed, double radius_px);
 
