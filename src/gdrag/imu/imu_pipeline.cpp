@@ -1,0 +1,48 @@
+#include "gdrag/imu/imu_pipeline.hpp"
+
+#include "gdrag/imu/signal.hpp"
+#include "gdrag/io/atomic_file.hpp"
+
+namespace gdrag::imu {
+
+ImuRun process_imu_files(const std::filesystem::path& accelerometer,
+                         const std::filesystem::path& gyroscope, const ImuRunOptions& options) {
+  ImuRun run;
+  run.record = combine_streams(read_metawear(accelerometer, SensorKind::accelerometer),
+                               read_metawear(gyroscope, SensorKind::gyroscope), options.clock);
+  run.phases = detect_phases(run.record);
+  run.reconstruction = reconstruct(run.record, run.phases, options.strapdown);
+
+  io::Trajectory& trajectory = run.reconstruction.trajectory;
+  io::TrajectoryMeta& meta = trajectory.meta;
+  meta.mass = options.mass;
+  meta.diameter = options.diameter;
+  meta.bulk_density = options.bulk_density;
+  // The bed surface is where the impact starts: its height and the speed there.
+  std::vector<double> times, heights, speeds;
+  for (const auto& s : trajectory.samples) {
+    times.push_back(s.time);
+    heights.push_back(s.position.z());
+    speeds.push_back(s.velocity.norm());
+  }
+  const double impact = run.phases.impact->time;
+  meta.surface_z = interpolate(times, heights, impact);
+  meta.v0 = interpolate(times, speeds, impact);
+  meta.extra["source"] = "imu";
+  meta.extra["accelerometer_file"] = accelerometer.string();
+  meta.extra["gyroscope_file"] = gyroscope.string();
+  meta.extra["streams"] = to_json(run.record.alignment);
+  meta.extra["strapdown"] = to_json(run.reconstruction.diagnostics);
+  meta.extra["lever_arm"] =
+      io::Json::array({options.strapdown.lever_arm.x(), options.strapdown.lever_arm.y(),
+                       options.strapdown.lever_arm.z()});
+  return run;
+}
+
+void write_imu_run(const std::filesystem::path& dir, const ImuRun& run) {
+  io::ensure_directory(dir);
+  io::write_trajectory(dir / "trajectory.csv", run.reconstruction.trajectory);
+  io::write_json(dir / "phases.json", to_json(run.phases));
+}
+
+}  // namespace gdrag::imu

@@ -1,0 +1,32 @@
+#pragma once
+// `gdrag imu` as a library call: MetaWear files → one record → phases → strapdown → the
+// trajectory currency (DIR/trajectory.csv + .json) and DIR/phases.json.
+#include <filesystem>
+#include <optional>
+
+#include "gdrag/imu/imu_record.hpp"
+#include "gdrag/imu/phase_detection.hpp"
+#include "gdrag/imu/strapdown.hpp"
+
+namespace gdrag::imu {
+
+struct ImuRunOptions {
+  ClockOptions clock;
+  StrapdownOptions strapdown;
+  std::optional<double> mass;          // kg, copied into the sidecar
+  std::optional<double> diameter;      // m
+  std::optional<double> bulk_density;  // kg/m³
+};
+
+struct ImuRun {
+  ImuRecord record;
+  Phases phases;
+  Reconstruction reconstruction;  // its trajectory's sidecar is complete
+};
+
+ImuRun process_imu_files(const std::filesystem::path& accelerometer,
+                         const std::filesystem::path& gyroscope, const ImuRunOptions& options);
+
+void write_imu_run(const std::filesystem::path& dir, const ImuRun& run);
+
+}  // namespace gdrag::imu

@@ -1,0 +1,32 @@
+#pragma once
+// The clock of one sensor stream rebuilt from its sample count. At 1600 Hz the epoch column is no
+// clock: streamed packets share one host time stamp and the logger ticks every ≈ 1.465 ms. The
+// samples themselves are evenly spaced, so time is index / rate, with the rate and the epoch of
+// sample 0 from a least-squares line through all (index, epoch) pairs: the two-point rate
+// (N − 1)/(t_last − t_first) is that line's special case, with all the jitter of two stamps.
+#include <cstddef>
+
+#include "gdrag/imu/metawear_file.hpp"
+
+namespace gdrag::imu {
+
+struct ClockOptions {
+  // The stamps may stray this far from the rebuilt clock (packet batching, host latency).
+  double stamp_tolerance = 0.010;  // s, assumed
+  // A step of more than this in the stamps' offset from the clock is a gap in the samples.
+  double gap_threshold = 0.002;  // s, assumed (≈ 3 samples at 1600 Hz)
+};
+
+struct SampleClock {
+  double rate = 0.0;                // Hz
+  double start_epoch = 0.0;         // s, epoch of sample 0 on the fitted line
+  double largest_stamp_offset = 0;  // s, largest |stamp − clock|
+  double time_of(std::size_t index) const { return static_cast<double>(index) / rate; }
+};
+
+// Fits the clock; stamps that go backwards, a gap in the samples (found as a step in the
+// stamps' running offset from the clock) or stamps that stray beyond the tolerance are
+// UserErrors naming the file and line.
+SampleClock rebuild_clock(const MetaWearRecord& record, const ClockOptions& options = {});
+
+}  // namespace gdrag::imu
