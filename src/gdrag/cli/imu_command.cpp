@@ -61,6 +61,12 @@ void add_imu_command(CLI::App& app) {
                run.phases.microgravity ? "drop-tower" : "lab", phase_text(run.phases.release),
                phase_text(run.phases.launch), phase_text(run.phases.impact),
                phase_text(run.phases.stop), phase_text(run.phases.landing));
+    const imu::StrapdownDiagnostics& d = run.reconstruction.diagnostics;
+    if (d.clipped_accelerometer_samples + d.clipped_gyroscope_samples > 0)
+      fmt::print(
+          "warning: {} accelerometer and {} gyroscope samples of the motion are at the "
+          "sensor's range (clipped); the trajectory is unreliable there\n",
+          d.clipped_accelerometer_samples, d.clipped_gyroscope_samples);
     fmt::print("impact speed {:.4f} m/s; {} samples to {:.4f} s written to {}/trajectory.csv\n",
                *trajectory.meta.v0, trajectory.samples.size(), trajectory.samples.back().time,
                o.out);

@@ -1,5 +1,6 @@
 #include "gdrag/imu/drop_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -94,8 +95,10 @@ io::Trajectory synthesize_drop_record(const DropRecordParameters& p) {
   const DragPhase drag(g, k, t.surface_speed);
   t.bed = drag.time_to(p.stop_depth);
   t.stop_speed = drag.at(t.bed).speed;
-  const double stop_peak = 2.0 * t.stop_speed / p.stop_duration;
-  const double rest_begin = t.launch + t.push + t.flight + t.bed + p.stop_duration;
+  // The stop lasts long enough for its deceleration to stay within the push's peak.
+  const double stop_duration = std::max(p.stop_duration, 2.0 * t.stop_speed / p.push_peak);
+  const double stop_peak = 2.0 * t.stop_speed / stop_duration;
+  const double rest_begin = t.launch + t.push + t.flight + t.bed + stop_duration;
   CapsuleProfile capsule = p.capsule;
   capsule.lab_gravity = p.lab_gravity;
   capsule.release.reset();
@@ -104,8 +107,9 @@ io::Trajectory synthesize_drop_record(const DropRecordParameters& p) {
   if (p.microgravity) {
     capsule.release = p.still_duration;
     capsule.landing = t.end;
-    t.end += capsule.landing_duration + p.after_landing;
+    t.end += capsule.landing_duration;
   }
+  t.end += p.after_landing;
 
   const auto path_at = [&](double time) -> PathState {
     double tau = time - t.launch;
@@ -121,8 +125,8 @@ io::Trajectory synthesize_drop_record(const DropRecordParameters& p) {
       const PathState in_bed = drag.at(tau);
       return {surface + in_bed.distance, in_bed.speed, in_bed.acceleration};
     }
-    tau = std::min(tau - t.bed, p.stop_duration);
-    const PathState braking = sin2_pulse(tau, p.stop_duration, stop_peak);
+    tau = std::min(tau - t.bed, stop_duration);
+    const PathState braking = sin2_pulse(tau, stop_duration, stop_peak);
     return {surface + p.stop_depth + t.stop_speed * tau - braking.distance,
             t.stop_speed - braking.speed, -braking.acceleration};
   };

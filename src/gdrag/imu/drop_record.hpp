@@ -24,9 +24,10 @@ struct DropRecordParameters {
   double bulk_density = 70.0;         // kg/m³ (P9270)
   double drag_coefficient = 1.2;      // C_gd = γ / (ρ_b A)
   double stop_depth = 0.134;          // m below the surface: d/2 above the floor of a 0.15 m bed
-  double stop_duration = 0.015;       // s of the stop at the floor
+  double stop_duration = 0.015;       // (at least: its peak stays within push_peak)
+                                      // s of the stop at the floor
   double rest_duration = 0.2;         // s at rest before the capsule lands (or the lab record ends)
-  double after_landing = 0.2;         // s recorded after the braking
+  double after_landing = 0.2;         // s recorded after the braking (lab: after the rest)
   double spin_rate = 15.0;            // rad/s at the launch speed
   double sample_rate = 8000.0;        // Hz of the truth samples
   CapsuleProfile capsule;             // release and landing times are set by the generator

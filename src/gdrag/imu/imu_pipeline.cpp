@@ -1,16 +1,26 @@
 #include "gdrag/imu/imu_pipeline.hpp"
 
+#include "gdrag/imu/lever_arm.hpp"
 #include "gdrag/imu/signal.hpp"
 #include "gdrag/io/atomic_file.hpp"
 
 namespace gdrag::imu {
+namespace {
+
+// The record starts with the projectile at rest for at least this long (see phase_detection).
+constexpr double kStillAtStart = 0.1;  // s
+
+}  // namespace
 
 ImuRun process_imu_files(const std::filesystem::path& accelerometer,
                          const std::filesystem::path& gyroscope, const ImuRunOptions& options) {
   ImuRun run;
   run.record = combine_streams(read_metawear(accelerometer, SensorKind::accelerometer),
                                read_metawear(gyroscope, SensorKind::gyroscope), options.clock);
-  run.phases = detect_phases(run.record);
+  // Phases are found at the centre: an off-centre sensor on a spinning sphere reads a
+  // centripetal part that would hide the free flight.
+  run.phases =
+      detect_phases(record_at_centre(run.record, options.strapdown.lever_arm, kStillAtStart));
   run.reconstruction = reconstruct(run.record, run.phases, options.strapdown);
 
   io::Trajectory& trajectory = run.reconstruction.trajectory;

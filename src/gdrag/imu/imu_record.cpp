@@ -9,7 +9,7 @@
 namespace gdrag::imu {
 namespace {
 
-constexpr double kShortestOverlap = 1.0;  // s: a still period, the motion and some margin
+constexpr double kShortestOverlap = 0.5;  // s: a still period, the motion and some margin
 // The epochs place the streams to a few ms; the correlation looks this far either side.
 constexpr double kCorrelationSearch = 0.004;  // s
 // Below this peak correlation the events do not match well enough to trust the refinement.

@@ -133,6 +133,10 @@ std::string local_time_text(double epoch_ms, int utc_offset_hours) {
 
 }  // namespace
 
+double sensor_range(SensorKind kind) {
+  return range_of(kind) * to_si(kind);
+}
+
 std::string_view unit_of(SensorKind kind) {
   return kind == SensorKind::accelerometer ? "g" : "deg/s";
 }

@@ -20,6 +20,8 @@ enum class SensorKind { accelerometer, gyroscope };
 enum class MetaWearLayout { metabase_ios, metabase_android, sdk };
 
 std::string_view unit_of(SensorKind kind);  // "g" or "deg/s"
+// The MetaWear C's full-scale range at its widest setting, SI: 16 g or 2000 deg/s.
+double sensor_range(SensorKind kind);
 std::string_view layout_name(MetaWearLayout layout);
 // "metabase-ios", "metabase-android" or "sdk"; anything else is a UserError.
 MetaWearLayout parse_layout(std::string_view name);

@@ -13,6 +13,8 @@ namespace {
 // Samples on each side of a point when looking for a step in the stamp offsets: long enough to
 // average the logger tick and packet batching out, short against a record.
 constexpr std::size_t kGapWindow = 32;
+// A gap's step must also exceed this many robust spreads of all the steps (assumed).
+constexpr double kGapSpreads = 10.0;
 
 double median_of(std::vector<double> values) {
   auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
@@ -55,19 +57,26 @@ SampleClock rebuild_clock(const MetaWearRecord& record, const ClockOptions& opti
   std::vector<double> offsets(n);
   for (std::size_t i = 0; i < n; ++i) offsets[i] = stamps[i] - (start + period * i);
   if (n >= 2 * kGapWindow) {
+    const auto median_over = [&](std::size_t from, std::size_t to) {
+      return median_of(std::vector<double>(offsets.begin() + static_cast<std::ptrdiff_t>(from),
+                                           offsets.begin() + static_cast<std::ptrdiff_t>(to)));
+    };
+    std::vector<double> steps, sizes;
     for (std::size_t i = kGapWindow; i + kGapWindow <= n; ++i) {
-      const auto at = [&](std::size_t a, std::size_t b) {
-        return std::vector<double>(offsets.begin() + static_cast<std::ptrdiff_t>(a),
-                                   offsets.begin() + static_cast<std::ptrdiff_t>(b));
-      };
-      const double step = median_of(at(i, i + kGapWindow)) - median_of(at(i - kGapWindow, i));
-      if (step > options.gap_threshold)
+      steps.push_back(median_over(i, i + kGapWindow) - median_over(i - kGapWindow, i));
+      sizes.push_back(std::abs(steps.back()));
+    }
+    // Jittery stamps (streamed packets) make the steps noisy: a gap must stand out of that.
+    const double threshold =
+        std::max(options.gap_threshold, kGapSpreads * 1.4826 * median_of(sizes));
+    for (std::size_t k = 0; k < steps.size(); ++k)
+      if (steps[k] > threshold)
         fail(
             "{}: a gap in the samples near line {}: the time stamps jump {:.1f} ms ahead of "
             "the sample count (about {:.0f} samples missing at {:.0f} Hz); gdrag does not "
             "integrate across missing samples",
-            source, record.lines[i], 1000.0 * step, step * clock.rate, clock.rate);
-    }
+            source, record.lines[k + kGapWindow], 1000.0 * steps[k], steps[k] * clock.rate,
+            clock.rate);
   }
   for (std::size_t i = 0; i < n; ++i) {
     clock.largest_stamp_offset = std::max(clock.largest_stamp_offset, std::abs(offsets[i]));

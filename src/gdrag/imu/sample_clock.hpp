@@ -13,7 +13,8 @@ namespace gdrag::imu {
 struct ClockOptions {
   // The stamps may stray this far from the rebuilt clock (packet batching, host latency).
   double stamp_tolerance = 0.010;  // s, assumed
-  // A step of more than this in the stamps' offset from the clock is a gap in the samples.
+  // A step of more than this in the stamps' offset from the clock (and of more than 10 robust
+  // spreads of all such steps, for jittery stamps) is a gap in the samples.
   double gap_threshold = 0.002;  // s, assumed (≈ 3 samples at 1600 Hz)
 };
 

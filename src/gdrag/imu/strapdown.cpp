@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/imu/lever_arm.hpp"
 #include "gdrag/imu/signal.hpp"
 #include "gdrag/imu/units.hpp"
 
@@ -53,12 +54,12 @@ Reconstruction reconstruct(const ImuRecord& record, const Phases& phases,
   std::size_t count = 0;
   d.gyroscope_bias =
       mean_over(record.angular_velocity, {phases.still, phases.weightless_rest}, count);
-  std::vector<Vec3> rate(n), force(n);
+  std::vector<Vec3> rate(n);
   for (std::size_t i = 0; i < n; ++i) rate[i] = record.angular_velocity[i] - d.gyroscope_bias;
-  const std::vector<Vec3> rate_change = differentiate(rate, step);
-  const Vec3& r = options.lever_arm;
-  for (std::size_t i = 0; i < n; ++i)
-    force[i] = record.specific_force[i] - rate_change[i].cross(r) - rate[i].cross(rate[i].cross(r));
+  const std::vector<Vec3> force =
+      specific_force_at_centre({record.specific_force.begin(),
+                                record.specific_force.begin() + static_cast<std::ptrdiff_t>(n)},
+                               rate, step, options.lever_arm);
 
   const Vec3 zero_force_mean =
       mean_over(force, {phases.weightless_rest, phases.free_flight}, count);
@@ -102,6 +103,16 @@ Reconstruction reconstruct(const ImuRecord& record, const Phases& phases,
     d.velocity_at_rest = velocity;
   }
 
+  const auto at_range = [&](const std::vector<Vec3>& values, SensorKind kind) {
+    const double limit = 0.999 * sensor_range(kind);
+    std::size_t clipped = 0;
+    for (std::size_t i = begin; i < n; ++i)
+      clipped += values[i].cwiseAbs().maxCoeff() >= limit ? 1 : 0;
+    return clipped;
+  };
+  d.clipped_accelerometer_samples = at_range(record.specific_force, SensorKind::accelerometer);
+  d.clipped_gyroscope_samples = at_range(record.angular_velocity, SensorKind::gyroscope);
+
   io::Trajectory& trajectory = result.trajectory;
   trajectory.fields.force = false;
   trajectory.samples.resize(n);
@@ -132,7 +143,9 @@ io::Json to_json(const StrapdownDiagnostics& d) {
                   {"accelerometer_bias_measured", d.accelerometer_bias_measured},
                   {"scale_correction", d.scale_correction},
                   {"rest_correction", d.rest_correction},
-                  {"velocity_at_rest", vec(d.velocity_at_rest)}};
+                  {"velocity_at_rest", vec(d.velocity_at_rest)},
+                  {"clipped_accelerometer_samples", d.clipped_accelerometer_samples},
+                  {"clipped_gyroscope_samples", d.clipped_gyroscope_samples}};
 }
 
 }  // namespace gdrag::imu

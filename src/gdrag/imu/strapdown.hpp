@@ -31,6 +31,9 @@ struct StrapdownDiagnostics {
   double scale_correction = 1.0;  // applied to the specific force
   bool rest_correction = false;
   Vec3 velocity_at_rest = Vec3::Zero();  // m/s, removed by the drift correction
+  // Samples of the reconstructed span at the sensor's range: the reading there is a bound only.
+  std::size_t clipped_accelerometer_samples = 0;
+  std::size_t clipped_gyroscope_samples = 0;
 };
 
 struct Reconstruction {
