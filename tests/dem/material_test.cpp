@@ -27,12 +27,12 @@ TEST(Materials, CombinationIsGeometricMeanUnlessAPairOverrides) {
   dem::PairOverride o;
   o.a = 0;
   o.b = 1;
-  const dem::MaterialTable plain({a, b}, {});
+  const dem::MaterialTable plain({a, b}, std::vector<dem::PairOverride>{});
   EXPECT_DOUBLE_EQ(plain.pair(0, 1).restitution, std::sqrt(0.4 * 0.9));
   EXPECT_DOUBLE_EQ(plain.pair(1, 0).friction, std::sqrt(0.5 * 0.2));
   EXPECT_DOUBLE_EQ(plain.pair(0, 0).restitution, 0.4);
   o.friction = 0.7;
-  const dem::MaterialTable overridden({a, b}, {o});
+  const dem::MaterialTable overridden({a, b}, std::vector<dem::PairOverride>{o});
   EXPECT_DOUBLE_EQ(overridden.pair(1, 0).friction, 0.7);
   EXPECT_DOUBLE_EQ(overridden.pair(1, 0).restitution, std::sqrt(0.4 * 0.9));
 }

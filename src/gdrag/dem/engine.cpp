@@ -45,6 +45,7 @@ Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable m
   if (n == 0) smallest = 1.0;
   const double large_radius = settings_.large_ratio * smallest;
   // Grains first, large particles after; both keep their input order.
+  smallest_radius_ = smallest;
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   std::stable_partition(order.begin(), order.end(),
@@ -78,15 +79,35 @@ void Engine::zero_velocities() {
     p_.velocity[k].setZero();
     p_.angular_velocity[k].setZero();
   }
+  initialized_ = false;
 }
 
-void Engine::set_velocity(std::size_t index, const Vec3& velocity) {
+void Engine::set_velocity(std::size_t index, const Vec3& velocity, const Vec3& angular_velocity) {
   p_.velocity[index] = velocity;
+  p_.angular_velocity[index] = angular_velocity;
+  initialized_ = false;
 }
 
+std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, const Vec3& omega, double radius,
+                                 double mass, MaterialId material, std::int64_t id) {
+  for (std::int64_t existing : p_.id)
+    if (existing == id) fail("a particle with id {} exists already", id);
+  if (radius <= settings_.large_ratio * smallest_radius_)
+    fail("an added particle must be large (radius > {} m): grains join only at construction",
+         settings_.large_ratio * smallest_radius_);
+  p_.add_with_mass(x, v, omega, radius, mass, material, id);
+  LargeList list;
+  list.owner = static_cast<std::uint32_t>(p_.size() - 1);
+  large_lists_.push_back(list);
+  initialized_ = false;
+  return p_.size() - 1;
+}
+
+// Forces of the current state. As in LAMMPS' setup, the contact springs are not advanced: no
+// time passes here.
 void Engine::initialize() {
   rebuild();
-  compute_forces();
+  compute_forces(false);
   initialized_ = true;
 }
 
@@ -409,28 +430,29 @@ inline ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal
   return g;
 }
 
-void Engine::compute_forces() {
+void Engine::compute_forces(bool advance_springs) {
+  const bool a = advance_springs;
   switch (settings_.rolling) {
     case RollingModel::none:
-      grain_pair_forces<RollingModel::none>();
+      grain_pair_forces<RollingModel::none>(a);
       gather_partner_forces();
-      wall_forces<RollingModel::none>();
-      large_forces<RollingModel::none>();
-      large_extra_forces<RollingModel::none>();
+      wall_forces<RollingModel::none>(a);
+      large_forces<RollingModel::none>(a);
+      large_extra_forces<RollingModel::none>(a);
       break;
     case RollingModel::cdt:
-      grain_pair_forces<RollingModel::cdt>();
+      grain_pair_forces<RollingModel::cdt>(a);
       gather_partner_forces();
-      wall_forces<RollingModel::cdt>();
-      large_forces<RollingModel::cdt>();
-      large_extra_forces<RollingModel::cdt>();
+      wall_forces<RollingModel::cdt>(a);
+      large_forces<RollingModel::cdt>(a);
+      large_extra_forces<RollingModel::cdt>(a);
       break;
     case RollingModel::epsd:
-      grain_pair_forces<RollingModel::epsd>();
+      grain_pair_forces<RollingModel::epsd>(a);
       gather_partner_forces();
-      wall_forces<RollingModel::epsd>();
-      large_forces<RollingModel::epsd>();
-      large_extra_forces<RollingModel::epsd>();
+      wall_forces<RollingModel::epsd>(a);
+      large_forces<RollingModel::epsd>(a);
+      large_extra_forces<RollingModel::epsd>(a);
       break;
   }
 }
@@ -438,7 +460,7 @@ void Engine::compute_forces() {
 // Each grain's own row: its forces are summed in registers, the partners' shares are stored per
 // pair for gather_partner_forces().
 template <RollingModel kRolling>
-void Engine::grain_pair_forces() {
+void Engine::grain_pair_forces(bool advance_springs) {
   const std::int64_t small = small_count_;
   const double dt = settings_.dt;
   PairList& pl = pairs_;
@@ -464,8 +486,8 @@ void Engine::grain_pair_forces() {
       const double dist = std::sqrt(dist2);
       const ContactGeometry g =
           pair_geometry(static_cast<std::uint32_t>(i), j, d / dist, reach - dist);
-      const ContactForce c =
-          hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt, pl.history[k]);
+      const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
+                                                     pl.history[k], advance_springs);
       f += c.force;
       t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
       pl.force[k] = c.force;
@@ -500,7 +522,7 @@ void Engine::gather_partner_forces() {
 }
 
 template <RollingModel kRolling>
-void Engine::wall_forces() {
+void Engine::wall_forces(bool advance_springs) {
   const double dt = settings_.dt;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
@@ -519,7 +541,7 @@ void Engine::wall_forces() {
       }
       const ContactGeometry g = wall_geometry(k, normal, overlap);
       const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(p_.material[k], wall.material),
-                                                     g, dt, list.history[e]);
+                                                     g, dt, list.history[e], advance_springs);
       p_.force[k] += c.force;
       p_.torque[k] += c.rolling_torque - p_.radius[k] * c.lever_torque;
       list.force[e] = c.force;
@@ -530,7 +552,7 @@ void Engine::wall_forces() {
 
 // A large particle's contacts are evaluated in parallel, then applied in list order.
 template <RollingModel kRolling>
-void Engine::large_forces() {
+void Engine::large_forces(bool advance_springs) {
   const double dt = settings_.dt;
   for (LargeList& list : large_lists_) {
     const std::uint32_t o = list.owner;
@@ -552,7 +574,7 @@ void Engine::large_forces() {
       const double dist = std::sqrt(dist2);
       const ContactGeometry g = pair_geometry(o, j, d / dist, reach - dist);
       const ContactForce c = hertz_mindlin<kRolling>(
-          materials_.pair(p_.material[o], p_.material[j]), g, dt, list.history[e]);
+          materials_.pair(p_.material[o], p_.material[j]), g, dt, list.history[e], advance_springs);
       list.force[e] = c.force;
       list.owner_torque[e] = c.rolling_torque - (p_.radius[o] - 0.5 * g.overlap) * c.lever_torque;
       list.partner_torque[e] =
@@ -572,7 +594,7 @@ void Engine::large_forces() {
 
 // Large particles against walls and against each other: few contacts, looked at every step.
 template <RollingModel kRolling>
-void Engine::large_extra_forces() {
+void Engine::large_extra_forces(bool advance_springs) {
   const double dt = settings_.dt;
   const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
   auto apply = [&](std::pair<std::int64_t, std::int64_t> key, bool touching, auto&& evaluate) {
@@ -593,7 +615,7 @@ void Engine::large_extra_forces() {
       apply({p_.id[o], -1 - static_cast<std::int64_t>(w)}, touching, [&](ContactHistory& h) {
         const ContactForce c =
             hertz_mindlin<kRolling>(materials_.pair(p_.material[o], walls_[w].material),
-                                    wall_geometry(o, normal, overlap), dt, h);
+                                    wall_geometry(o, normal, overlap), dt, h, advance_springs);
         p_.force[o] += c.force;
         p_.torque[o] += c.rolling_torque - p_.radius[o] * c.lever_torque;
       });
@@ -607,7 +629,7 @@ void Engine::large_extra_forces() {
         const double overlap = reach - dist;
         const ContactForce c =
             hertz_mindlin<kRolling>(materials_.pair(p_.material[o], p_.material[j]),
-                                    pair_geometry(o, j, d / dist, overlap), dt, h);
+                                    pair_geometry(o, j, d / dist, overlap), dt, h, advance_springs);
         p_.force[o] += c.force;
         p_.torque[o] += c.rolling_torque - (p_.radius[o] - 0.5 * overlap) * c.lever_torque;
         p_.force[j] -= c.force;

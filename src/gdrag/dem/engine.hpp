@@ -11,6 +11,7 @@
 // Forces are evaluated per pair into per-pair buffers and then gathered per particle in a fixed
 // order, so results do not depend on the number of threads.
 #include <cstdint>
+#include <iosfwd>
 #include <map>
 #include <utility>
 #include <vector>
@@ -71,10 +72,16 @@ class Engine {
   const MaterialTable& materials() const { return materials_; }
   const EngineSettings& settings() const { return settings_; }
   void set_gravity(const Vec3& gravity) { settings_.gravity = gravity; }
-  // Sets every velocity and spin to zero (quenching a bed); forces are recomputed.
+  // Sets every velocity and spin to zero (quenching a bed).
   void zero_velocities();
-  // Replaces one particle's velocity (launching a projectile).
-  void set_velocity(std::size_t index, const Vec3& velocity);
+  // Replaces one particle's velocity and spin (launching a projectile).
+  void set_velocity(std::size_t index, const Vec3& velocity, const Vec3& angular_velocity);
+  // Adds a particle (a projectile into a prepared bed); returns its index. Contact history of
+  // the others is kept. Ids must stay unique.
+  std::size_t add_particle(const Vec3& x, const Vec3& v, const Vec3& omega, double radius,
+                           double mass, MaterialId material, std::int64_t id);
+  // After any of the three above, the next step re-evaluates forces (without advancing the
+  // contact springs) before it moves anything.
 
   // The current index of the particle with `id` (indices change when grains are sorted).
   std::size_t index_of(std::int64_t id) const;
@@ -83,8 +90,17 @@ class Engine {
   EnergyReport energy() const;
   Vec3 momentum() const;
   const NeighborStats& neighbor_stats() const { return stats_; }
-  // Force and torque on a particle from the last force evaluation (contacts + gravity).
+  // Force on a particle from the last force evaluation: all of it, or its contacts' share only.
   Vec3 force_on(std::size_t index) const { return p_.force[index]; }
+  Vec3 contact_force_on(std::size_t index) const {
+    return p_.force[index] - p_.mass[index] * settings_.gravity;
+  }
+
+  // Checkpoints: the whole state (particles in their current order, neighbour lists, contact
+  // history, clocks), so that a loaded engine continues bit-identically to the saved one.
+  void save(std::ostream& out) const;
+  // Throws UserError when the data is damaged or not an engine state of this version.
+  static Engine load(std::istream& in);
 
  private:
   struct PairList {  // half list in compressed rows: pairs (i, partner[k]) for k in row i
@@ -110,6 +126,7 @@ class Engine {
     std::vector<double> overlap;
   };
 
+  Engine() = default;
   void initialize();
   void kick_and_drift();
   void kick();
@@ -121,16 +138,16 @@ class Engine {
   void refresh_large_list(LargeList& list, const std::vector<std::uint32_t>& old_of_new);
   bool large_list_stale(const LargeList& list) const;
   double large_skin_of(std::uint32_t owner) const;
-  void compute_forces();
+  void compute_forces(bool advance_springs = true);
   template <RollingModel kRolling>
-  void grain_pair_forces();
+  void grain_pair_forces(bool advance_springs);
   void gather_partner_forces();
   template <RollingModel kRolling>
-  void wall_forces();
+  void wall_forces(bool advance_springs);
   template <RollingModel kRolling>
-  void large_forces();
+  void large_forces(bool advance_springs);
   template <RollingModel kRolling>
-  void large_extra_forces();
+  void large_extra_forces(bool advance_springs);
   [[gnu::always_inline]] ContactGeometry pair_geometry(std::uint32_t i, std::uint32_t j,
                                                        const Vec3& normal, double overlap) const;
   [[gnu::always_inline]] ContactGeometry wall_geometry(std::uint32_t i, const Vec3& normal,
@@ -145,6 +162,7 @@ class Engine {
   bool initialized_ = false;
 
   std::uint32_t small_count_ = 0;  // grains are [0, small_count_), large particles after
+  double smallest_radius_ = 0.0;
   double max_small_radius_ = 0.0;
   std::vector<Vec3> position_at_build_;
   double grain_drift_ = 0.0;  // largest grain displacement since the last rebuild

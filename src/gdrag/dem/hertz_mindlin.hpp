@@ -39,7 +39,8 @@ struct ContactForce {
 template <RollingModel kRolling>
 [[gnu::always_inline]] inline ContactForce hertz_mindlin(const PairConstants& p,
                                                          const ContactGeometry& g, double dt,
-                                                         ContactHistory& history) {
+                                                         ContactHistory& history,
+                                                         bool advance_springs = true) {
   const Vec3& n = g.normal;
   const double sqrt_rd = std::sqrt(g.effective_radius * g.overlap);
   const double k_n = (4.0 / 3.0) * p.e_star * sqrt_rd;
@@ -71,7 +72,7 @@ template <RollingModel kRolling>
   } else {
     f_t = -k_t * shear - gamma_t * v_t;
   }
-  history.shear = shear;
+  if (advance_springs) history.shear = shear;
 
   ContactForce out;
   out.force = f_n * n + f_t;
@@ -94,7 +95,7 @@ template <RollingModel kRolling>
     const double cap = p.rolling_friction * g.effective_radius * std::abs(f_n);
     const double magnitude = torque.norm();
     if (magnitude > cap) torque *= cap / magnitude;
-    history.rolling = k_r > 0 ? (-torque / k_r).eval() : Vec3::Zero().eval();
+    if (advance_springs) history.rolling = k_r > 0 ? (-torque / k_r).eval() : Vec3::Zero().eval();
     out.rolling_torque = torque;
   }
   return out;

@@ -58,7 +58,12 @@ class MaterialTable {
   MaterialTable(std::vector<Material> materials, const std::vector<PairOverride>& overrides,
                 CoulombLimit limit = CoulombLimit::elastic);
 
+  // Rebuilds a table from its parts exactly as saved (checkpoints).
+  MaterialTable(std::vector<Material> materials, std::vector<PairConstants> pairs)
+      : materials_(std::move(materials)), pairs_(std::move(pairs)) {}
+
   std::size_t size() const { return materials_.size(); }
+  const std::vector<PairConstants>& pair_table() const { return pairs_; }
   const Material& material(MaterialId id) const { return materials_[id]; }
   const std::vector<Material>& materials() const { return materials_; }
   const PairConstants& pair(MaterialId a, MaterialId b) const { return pairs_[a * size() + b]; }
