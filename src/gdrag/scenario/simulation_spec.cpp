@@ -253,6 +253,11 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
   if (seed < 0) simulation.fail_at("seed", "must be >= 0");
   spec.seed = static_cast<std::uint64_t>(seed);
   spec.engine.rolling = read_rolling_model(simulation);
+  const std::string kernel = simulation.string_or("kernel", "simd");
+  if (kernel != "simd" && kernel != "scalar")
+    simulation.fail_at("kernel",
+                       fmt::format("expected \"simd\" or \"scalar\", got \"{}\"", kernel));
+  spec.engine.simd = kernel == "simd";
   const bool any_rolling =
       std::any_of(materials.begin(), materials.end(),
                   [](const dem::Material& m) { return m.rolling_friction > 0; });
