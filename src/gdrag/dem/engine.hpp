@@ -65,6 +65,8 @@ class Engine {
 
   void step();
   void run(std::uint64_t steps);
+  // Rebuilds the neighbour lists now (they rebuild themselves when needed; for benchmarks).
+  void rebuild_neighbors() { rebuild(); }
 
   double time() const { return time_; }
   std::uint64_t steps_done() const { return steps_; }
