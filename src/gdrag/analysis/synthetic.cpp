@@ -51,7 +51,9 @@ io::Trajectory synthesize_drag_trajectory(const SyntheticImpact& spec) {
   std::mt19937_64 random(spec.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   io::Trajectory trajectory;
-  trajectory.fields = {spec.with_velocity, spec.with_acceleration, spec.with_force, false, false};
+  trajectory.fields = {spec.with_velocity, spec.with_acceleration, spec.with_force,
+                       spec.with_rotation, spec.with_rotation};
+  const Vec3 spin_axis = spec.spin.axis.normalized();
   for (const MotionSample& s : path) {
     io::TrajectorySample sample;
     sample.time = s.time + entry_time;
@@ -63,6 +65,9 @@ io::Trajectory synthesize_drag_trajectory(const SyntheticImpact& spec) {
     const double drag_force = spec.mass * (spec.gravity - s.acceleration);
     sample.force =
         Vec3(0.0, 0.0, drag_force + spec.mass * spec.noise.acceleration * normal(random));
+    const double angle = spec.spin.per_metre * s.depth;  // depth: the distance from the entry
+    sample.orientation = Quat(Eigen::AngleAxisd(angle, spin_axis)) * spec.spin.initial;
+    sample.angular_velocity = spec.spin.per_metre * s.speed * spin_axis;
     trajectory.samples.push_back(sample);
   }
   io::TrajectoryMeta& meta = trajectory.meta;

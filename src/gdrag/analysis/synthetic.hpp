@@ -16,6 +16,15 @@ struct SyntheticNoise {       // standard deviations of independent Gaussian noi
   double acceleration = 0.0;  // m/s², on az (and on fz/m when a force column is written)
 };
 
+// The projectile turns about a fixed lab axis at a rate proportional to its speed (as if it
+// rolled along its path), so that orientation and angular velocity are known in closed form:
+// θ = per_metre × distance, q = exp(θ axis / 2) ⊗ initial, ω = per_metre × speed × axis.
+struct SyntheticSpin {
+  double per_metre = 0.0;  // rad/m
+  Vec3 axis = Vec3(1.0, 0.0, 0.0);
+  Quat initial = Quat::Identity();  // at the entry
+};
+
 struct SyntheticImpact {
   double mass = 15.72e-3;               // kg (the paper's projectile)
   double diameter = 0.032;              // m
@@ -33,7 +42,9 @@ struct SyntheticImpact {
   bool write_surface_z = true;  // false: the sidecar leaves surface_z null (depth from onset)
   bool with_velocity = true;
   bool with_acceleration = true;
-  bool with_force = false;  // fz = drag force of the bed (m (az + g))
+  bool with_force = false;     // fz = drag force of the bed (m (az + g))
+  bool with_rotation = false;  // wx..wz and qw..qz from `spin`
+  SyntheticSpin spin;
   SyntheticNoise noise;
   std::uint64_t seed = 1;
 };

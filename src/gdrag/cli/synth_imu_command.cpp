@@ -1,4 +1,5 @@
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,7 @@
 #include "gdrag/cli/cli_support.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/imu/drop_record.hpp"
+#include "gdrag/imu/launch_wrap.hpp"
 #include "gdrag/imu/synthetic_imu.hpp"
 #include "gdrag/imu/units.hpp"
 #include "gdrag/io/atomic_file.hpp"
@@ -22,6 +24,8 @@ void add_synth_imu_command(CLI::App& app) {
     std::uint64_t seed = 1;
     std::vector<double> lever_arm;
     imu::DropRecordParameters record;
+    std::optional<double> wrap_still;
+    imu::LaunchWrap wrap;
     imu::SensorModel sensor;
   };
   auto o = std::make_shared<Options>();
@@ -40,6 +44,14 @@ void add_synth_imu_command(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--drop-record", o->drop_record,
                     "Generate the known-truth record instead of reading TRAJ (writes truth.csv)");
+  command->add_option("--wrap-still", o->wrap_still,
+                      "Put TRAJ (a simulated impact that starts moving) inside a launch record: "
+                      "this many s held still, then release (g = 0), push, free flight, TRAJ, "
+                      "stop, rest (writes truth.csv)");
+  command
+      ->add_option("--wrap-flight", o->wrap.flight_height,
+                   "With --wrap-still: m of free flight before TRAJ's first sample")
+      ->capture_default_str();
   command->add_flag("--lab", o->lab, "With --drop-record: a lab run at 1 g, no capsule drop");
   command->add_option("--v0", o->record.launch_speed, "With --drop-record: launch speed, m/s")
       ->capture_default_str();
@@ -50,6 +62,8 @@ void add_synth_imu_command(CLI::App& app) {
   set_action(*command, [o] {
     if (o->drop_record == !o->trajectory.empty())
       fail("synth-imu: give either a trajectory file or --drop-record");
+    if (o->wrap_still && o->drop_record)
+      fail("synth-imu: --wrap-still wraps a trajectory file; --drop-record makes its own record");
     if (!o->lever_arm.empty())
       o->sensor.lever_arm = Vec3(o->lever_arm[0], o->lever_arm[1], o->lever_arm[2]);
     o->sensor.stamps = imu::parse_stamp_behaviour(o->stamps);
@@ -58,6 +72,11 @@ void add_synth_imu_command(CLI::App& app) {
     if (o->drop_record) {
       o->record.microgravity = !o->lab;
       truth = imu::synthesize_drop_record(o->record);
+      io::ensure_directory(o->out);
+      io::write_trajectory(std::filesystem::path(o->out) / "truth.csv", truth);
+    } else if (o->wrap_still) {
+      o->wrap.still_duration = *o->wrap_still;
+      truth = imu::wrap_in_launch(io::read_trajectory(o->trajectory), o->wrap);
       io::ensure_directory(o->out);
       io::write_trajectory(std::filesystem::path(o->out) / "truth.csv", truth);
     } else {

@@ -5,26 +5,12 @@
 #include <numbers>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/imu/sin2_pulse.hpp"
 
 namespace gdrag::imu {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// Motion along the path (downward positive) at one instant.
-struct PathState {
-  double distance = 0.0;
-  double speed = 0.0;
-  double acceleration = 0.0;
-};
-
-// Speed and distance gained by the pulse a(τ) = A sin²(πτ/T), which gains A T / 2 in all.
-PathState sin2_pulse(double tau, double duration, double peak) {
-  const double w = 2.0 * kPi / duration;
-  const double s = std::sin(kPi * tau / duration);
-  return {peak * (tau * tau / 4.0 + (std::cos(w * tau) - 1.0) / (2.0 * w * w)),
-          peak * (tau / 2.0 - std::sin(w * tau) / (2.0 * w)), peak * s * s};
-}
 
 // m v̇ = m g − γ v² from speed v at depth 0; k = γ / m. Exact in every regime.
 class DragPhase {

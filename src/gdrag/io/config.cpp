@@ -165,15 +165,17 @@ void ConfigTable::reject_unknown_keys() const {
   for (const auto& child : children_) child->reject_unknown_keys();
 }
 
-ConfigDocument ConfigDocument::load(const std::filesystem::path& file) {
+ConfigDocument ConfigDocument::load(const std::filesystem::path& file,
+                                    const std::vector<ConfigOverride>& overrides) {
   std::ifstream in(file);
   if (!in) fail("cannot open the config '{}': no such file or not readable", file.string());
   std::ostringstream text;
   text << in.rdbuf();
-  return parse(text.str(), file);
+  return parse(text.str(), file, overrides);
 }
 
-ConfigDocument ConfigDocument::parse(const std::string& text, const std::filesystem::path& file) {
+ConfigDocument ConfigDocument::parse(const std::string& text, const std::filesystem::path& file,
+                                     const std::vector<ConfigOverride>& overrides) {
   ConfigDocument doc;
   doc.file_ = file;
   doc.text_ = text;
@@ -184,6 +186,8 @@ ConfigDocument ConfigDocument::parse(const std::string& text, const std::filesys
     fail("{}:{}:{}: not valid TOML: {}", file.string(), where.line, where.column,
          error.description());
   }
+  apply_overrides(*doc.document_, overrides, file.string());
+  for (const ConfigOverride& change : overrides) doc.text_ += "\n# --set " + to_assignment(change);
   doc.root_ = std::make_unique<ConfigTable>(*doc.document_, "", file.string());
   return doc;
 }

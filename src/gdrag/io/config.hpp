@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "gdrag/core/vec.hpp"
+#include "gdrag/io/config_override.hpp"
 
 namespace gdrag::io {
 
@@ -66,8 +67,12 @@ class ConfigTable {
 // A parsed config file: owns the TOML document, hands out its root table.
 class ConfigDocument {
  public:
-  static ConfigDocument load(const std::filesystem::path& file);
-  static ConfigDocument parse(const std::string& text, const std::filesystem::path& file);
+  // `overrides` (--set KEY=VALUE) change the parsed document before anything reads it; they are
+  // appended to text() as comment lines, so that a config hash of text() tells runs apart.
+  static ConfigDocument load(const std::filesystem::path& file,
+                             const std::vector<ConfigOverride>& overrides = {});
+  static ConfigDocument parse(const std::string& text, const std::filesystem::path& file,
+                              const std::vector<ConfigOverride>& overrides = {});
 
   const ConfigTable& root() const { return *root_; }
   // Relative paths inside a config are relative to the config file's folder.

@@ -1,0 +1,155 @@
+#include "gdrag/campaign/campaign_plan.hpp"
+
+#include <map>
+#include <thread>
+
+#include "gdrag/core/error.hpp"
+
+namespace gdrag::campaign {
+namespace {
+
+// A TOML float that reads back as the same double.
+std::string toml_float(double value) {
+  std::string text = fmt::format("{}", value);
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+  return text;
+}
+
+std::vector<std::string> assignments(const std::vector<io::ConfigOverride>& overrides) {
+  std::vector<std::string> out;
+  for (const io::ConfigOverride& change : overrides) out.push_back(io::to_assignment(change));
+  return out;
+}
+
+void append_sets(std::vector<std::string>& arguments, const std::vector<std::string>& sets) {
+  for (const std::string& set : sets) {
+    arguments.push_back("--set");
+    arguments.push_back(set);
+  }
+}
+
+int thread_budget(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+}  // namespace
+
+CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
+  CampaignPlan plan;
+  const int budget = thread_budget(threads);
+  if (jobs < 1) fail("campaign: --jobs must be at least 1, found {}", jobs);
+  if (jobs > budget)
+    fail("campaign: {} jobs at once do not fit in a budget of {} threads (--threads)", jobs,
+         budget);
+  plan.jobs = jobs;
+  plan.threads_per_job = budget / jobs;
+  plan.summary_dir = spec.out_dir / "summary";
+  const std::string config = spec.base_config.string();
+  const std::string threads_text = std::to_string(plan.threads_per_job);
+
+  std::map<std::string, std::string> owner;  // folder name → what it stands for, to find clashes
+  const auto claim = [&](const std::string& name, const std::string& what) {
+    const auto [it, fresh] = owner.emplace(name, what);
+    if (!fresh)
+      fail("{}: {} and {} get the same folder name '{}': make the sweep values differ more",
+           spec.file.string(), it->second, what, name);
+  };
+
+  for (const BedVariant& variant : spec.beds) {
+    for (const double gravity : spec.gravity) {
+      const double g_tilde = gravity / spec.earth_gravity;
+      BedJob bed;
+      bed.name = fmt::format("{}_g{:.3g}", variant.name, g_tilde);
+      claim(bed.name, fmt::format("bed '{}' at g = {} m/s²", variant.name, gravity));
+      bed.bed = variant.name;
+      bed.gravity = gravity;
+      bed.dir = spec.out_dir / "beds" / bed.name;
+      bed.checkpoint = bed.dir / "checkpoint.gdrag";
+      std::vector<std::string> sets = assignments(spec.common_overrides);
+      for (const std::string& s : assignments(variant.overrides)) sets.push_back(s);
+      sets.push_back(spec.gravity_key + "=" + toml_float(gravity));
+      bed.arguments = {"prepare", config, "--out", bed.dir.string(), "--threads", threads_text};
+      append_sets(bed.arguments, sets);
+      bed.settings = {
+          {"bed", variant.name}, {"gravity", gravity}, {"config", config}, {"set", sets}};
+      const std::size_t bed_index = plan.beds.size();
+
+      for (const double v0 : spec.v0) {
+        RunJob run;
+        run.label = fmt::format("{}_v{:.2f}", bed.name, v0);
+        claim(run.label, fmt::format("v0 = {} m/s in bed '{}'", v0, bed.name));
+        run.bed_job = bed_index;
+        run.bed = variant.name;
+        run.material = variant.material;
+        run.gravity = gravity;
+        run.g_tilde = g_tilde;
+        run.v0 = v0;
+        run.dir = spec.out_dir / "runs" / run.label;
+        std::vector<std::string> run_sets = sets;
+        run_sets.push_back(spec.v0_key + "=" + toml_float(v0));
+        run.arguments = {
+            "run",       config,      "--out", run.dir.string(), "--from", bed.checkpoint.string(),
+            "--threads", threads_text};
+        append_sets(run.arguments, run_sets);
+        run.labels = {{"label", run.label},       {"bed", run.bed},
+                      {"material", run.material}, {"g_tilde", run.g_tilde},
+                      {"gravity", run.gravity},   {"v0", run.v0},
+                      {"config", config},         {"from", bed.checkpoint.string()},
+                      {"set", run_sets}};
+        plan.runs.push_back(std::move(run));
+      }
+      plan.beds.push_back(std::move(bed));
+    }
+  }
+  return plan;
+}
+
+bool is_prepared(const BedJob& bed) {
+  return std::filesystem::is_regular_file(bed.checkpoint);
+}
+
+bool is_finished(const RunJob& run) {
+  const std::filesystem::path summary = run.dir / "summary.json";
+  if (!std::filesystem::is_regular_file(summary) ||
+      !std::filesystem::is_regular_file(run.dir / "trajectory.csv"))
+    return false;
+  try {
+    return io::read_json(summary).is_object();
+  } catch (const UserError&) {
+    return false;  // cut short: run it again
+  }
+}
+
+void check_settings(const std::filesystem::path& file, const io::Json& expected) {
+  if (!std::filesystem::exists(file)) return;
+  io::Json found;
+  try {
+    found = io::read_json(file);
+  } catch (const UserError&) {
+    return;  // a damaged label file is rewritten
+  }
+  if (found != expected)
+    fail(
+        "{} was made with other settings than this campaign asks for (found {}, expected {}); "
+        "remove its folder to redo it, or give the campaign another output folder",
+        file.string(), found.dump(), expected.dump());
+}
+
+std::string command_line(const std::filesystem::path& executable,
+                         const std::vector<std::string>& arguments) {
+  const auto quoted = [](const std::string& word) {
+    if (!word.empty() &&
+        word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                               "_-.,/:=+@%") == std::string::npos)
+      return word;
+    std::string out = "'";
+    for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+  };
+  std::string line = quoted(executable.string());
+  for (const std::string& word : arguments) line += " " + quoted(word);
+  return line;
+}
+
+}  // namespace gdrag::campaign

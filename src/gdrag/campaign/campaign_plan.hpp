@@ -1,0 +1,67 @@
+#pragma once
+// What a campaign does, as data: one preparation per (bed, gravity) — the bed relaxes at the
+// impact's gravity, so each gravity needs its own — and one run per (bed, gravity, v0), each
+// with its folder and the `gdrag` arguments that do it. The folder layout:
+//
+//   OUT/beds/NAME_gG/            checkpoint.gdrag, bed.json (its settings), prepare.log
+//   OUT/runs/NAME_gG_vV/         trajectory.csv/.json, summary.json, run.json (labels), run.log
+//   OUT/summary/                 the cross-run table and figures
+//
+// G is g̃ (3 significant digits), V is v0 in m/s (2 decimals).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gdrag/campaign/campaign_spec.hpp"
+#include "gdrag/io/json_file.hpp"
+
+namespace gdrag::campaign {
+
+struct BedJob {
+  std::string name;  // NAME_gG
+  std::string bed;   // the variant's name
+  double gravity = 0.0;
+  std::filesystem::path dir;
+  std::filesystem::path checkpoint;
+  std::vector<std::string> arguments;  // after the executable: prepare CONFIG --out ... --set ...
+  io::Json settings;                   // what makes the bed; bed.json
+};
+
+struct RunJob {
+  std::string label;        // NAME_gG_vV
+  std::size_t bed_job = 0;  // index into CampaignPlan::beds
+  std::string bed;
+  std::string material;
+  double gravity = 0.0;
+  double g_tilde = 0.0;
+  double v0 = 0.0;
+  std::filesystem::path dir;
+  std::vector<std::string> arguments;  // run CONFIG --out ... --from CKPT --threads T --set ...
+  io::Json labels;                     // run.json: the labels summarize_runs reads, and settings
+};
+
+struct CampaignPlan {
+  std::vector<BedJob> beds;
+  std::vector<RunJob> runs;
+  std::filesystem::path summary_dir;
+  int jobs = 1;
+  int threads_per_job = 1;
+};
+
+// `jobs` runs at once share `threads` (0: all cores); each gets threads / jobs.
+CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads);
+
+// A bed is prepared when its checkpoint exists (written whole by `gdrag prepare`); a run is
+// finished when its summary.json is complete JSON (written last, whole, by `gdrag run`).
+bool is_prepared(const BedJob& bed);
+bool is_finished(const RunJob& run);
+
+// UserError when the folder holds a bed or run made with other settings (a changed campaign
+// file): mixing them would be silent nonsense.
+void check_settings(const std::filesystem::path& file, const io::Json& expected);
+
+// One line a shell runs: the executable and the arguments, quoted where needed.
+std::string command_line(const std::filesystem::path& executable,
+                         const std::vector<std::string>& arguments);
+
+}  // namespace gdrag::campaign

@@ -1,0 +1,94 @@
+#include "gdrag/campaign/campaign_runner.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include "gdrag/core/error.hpp"
+#include "gdrag/io/atomic_file.hpp"
+
+extern char** environ;
+
+namespace gdrag::campaign {
+namespace {
+
+// The log's last non-empty line: usually the error that ended the job.
+std::string last_line(const std::filesystem::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  return last;
+}
+
+// posix_spawn's file actions, released however the spawn ends.
+class FileActions {
+ public:
+  FileActions() { posix_spawn_file_actions_init(&actions_); }
+  ~FileActions() { posix_spawn_file_actions_destroy(&actions_); }
+  FileActions(const FileActions&) = delete;
+  FileActions& operator=(const FileActions&) = delete;
+  posix_spawn_file_actions_t* get() { return &actions_; }
+
+ private:
+  posix_spawn_file_actions_t actions_{};
+};
+
+}  // namespace
+
+SubprocessRunner::SubprocessRunner(std::filesystem::path executable)
+    : executable_(std::move(executable)) {}
+
+void SubprocessRunner::prepare_bed(const BedJob& bed) {
+  execute(bed.arguments, bed.dir / "prepare.log", "bed " + bed.name);
+}
+
+void SubprocessRunner::run_impact(const RunJob& run) {
+  execute(run.arguments, run.dir / "run.log", "run " + run.label);
+}
+
+void SubprocessRunner::execute(const std::vector<std::string>& arguments,
+                               const std::filesystem::path& log, const std::string& what) const {
+  io::ensure_directory(log.parent_path());
+  std::vector<std::string> words = {executable_.string()};
+  words.insert(words.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+
+  FileActions actions;
+  const std::string log_name = log.string();
+  posix_spawn_file_actions_addopen(actions.get(), STDOUT_FILENO, log_name.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(actions.get(), STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawn(&pid, executable_.c_str(), actions.get(), nullptr, argv.data(), environ);
+  if (spawned != 0)
+    fail("{}: cannot start {}: {}", what, executable_.string(), std::strerror(spawned));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) fail("{}: lost track of process {}: {}", what, pid, std::strerror(errno));
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  const std::string how = WIFEXITED(status)
+                              ? fmt::format("exited with code {}", WEXITSTATUS(status))
+                              : fmt::format("was killed by signal {}", WTERMSIG(status));
+  const std::string tail = last_line(log);
+  fail("{}: {} {}; see {}{}", what, executable_.filename().string(), how, log_name,
+       tail.empty() ? "" : " (last line: " + tail + ")");
+}
+
+std::filesystem::path current_executable() {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error)
+    fail("campaign: cannot find the gdrag executable (/proc/self/exe): {}", error.message());
+  return self;
+}
+
+}  // namespace gdrag::campaign

@@ -1,0 +1,102 @@
+// The real runner starts an executable per job; here a shell script stands in for gdrag. Then
+// `gdrag campaign` itself, end to end as far as it goes without the engine.
+#include "gdrag/campaign/campaign_runner.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include "campaign_files.hpp"
+#include "gdrag/core/error.hpp"
+
+namespace gdrag::campaign {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// A stand-in for gdrag: records its arguments, and for `run` writes what a finished run has.
+constexpr const char* kFakeGdrag = R"(#!/bin/sh
+out=""
+prev=""
+for a in "$@"; do
+  [ "$prev" = "--out" ] && out="$a"
+  prev="$a"
+done
+mkdir -p "$out"
+printf '%s\n' "$@" > "$out/arguments.txt"
+echo "working on $1"
+case "$1" in
+  prepare) echo "checkpoint" > "$out/checkpoint.gdrag" ;;
+  run) echo "time,x,y,z" > "$out/trajectory.csv"; echo '{"steps": 1}' > "$out/summary.json" ;;
+  *) echo "gdrag: error: unknown command $1" >&2; exit 3 ;;
+esac
+)";
+
+std::filesystem::path write_script(const test::TempDir& dir, const std::string& text) {
+  const auto script = dir / "fake-gdrag";
+  test::write_text(script, text);
+  chmod(script.c_str(), 0755);
+  return script;
+}
+
+TEST(SubprocessRunner, RunsTheJobsArgumentsAndLogsTheirOutput) {
+  test::TempDir dir;
+  const CampaignSpec spec = test_support::write_campaign(dir);
+  const CampaignPlan plan = plan_campaign(spec, 1, 2);
+  SubprocessRunner runner(write_script(dir, kFakeGdrag));
+  runner.prepare_bed(plan.beds[0]);
+  EXPECT_TRUE(is_prepared(plan.beds[0]));
+  EXPECT_THAT(test::read_text(plan.beds[0].dir / "prepare.log"), HasSubstr("working on prepare"));
+  runner.run_impact(plan.runs[0]);
+  EXPECT_TRUE(is_finished(plan.runs[0]));
+  std::string expected;
+  for (const std::string& a : plan.runs[0].arguments) expected += a + "\n";
+  EXPECT_EQ(test::read_text(plan.runs[0].dir / "arguments.txt"), expected);
+}
+
+TEST(SubprocessRunner, AFailingJobSaysHowAndWhereToLook) {
+  test::TempDir dir;
+  const CampaignSpec spec = test_support::write_campaign(dir);
+  CampaignPlan plan = plan_campaign(spec, 1, 2);
+  plan.runs[0].arguments[0] = "walk";  // the fake fails on a command it does not know
+  SubprocessRunner runner(write_script(dir, kFakeGdrag));
+  try {
+    runner.run_impact(plan.runs[0]);
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("exited with code 3"));
+    EXPECT_THAT(e.what(), HasSubstr("run.log"));
+    EXPECT_THAT(e.what(), HasSubstr("unknown command walk"));
+  }
+  SubprocessRunner missing(dir / "no-such-gdrag");
+  EXPECT_THROW(missing.prepare_bed(plan.beds[0]), UserError);
+}
+
+TEST(CampaignCommand, ListsPendingRunsAndRefusesBadInput) {
+  test::TempDir dir;
+  test_support::write_campaign(dir);
+  const auto file = (dir / "campaign.toml").string();
+  const test::CommandResult list =
+      test::run_gdrag("campaign " + file + " --list --jobs 2 --threads 4");
+  ASSERT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_EQ(std::count(list.output.begin(), list.output.end(), '\n'), 13) << list.output;  // +note
+  EXPECT_THAT(list.output, HasSubstr(" run "));
+  EXPECT_THAT(list.output, HasSubstr("--threads 2"));
+  EXPECT_THAT(list.output, HasSubstr("are not prepared yet"));
+  const test::CommandResult beds = test::run_gdrag("campaign " + file + " --list-beds");
+  EXPECT_EQ(std::count(beds.output.begin(), beds.output.end(), '\n'), 4) << beds.output;
+
+  std::filesystem::remove(dir / "impact.toml");
+  const test::CommandResult no_base = test::run_gdrag("campaign " + file);
+  EXPECT_EQ(no_base.exit_code, 1);
+  EXPECT_THAT(no_base.output, HasSubstr("campaign.base"));
+  const test::CommandResult missing = test::run_gdrag("campaign " + (dir / "none.toml").string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.output, HasSubstr("none.toml"));
+  EXPECT_THAT(missing.output, Not(HasSubstr("terminate")));
+}
+
+}  // namespace
+}  // namespace gdrag::campaign
