@@ -100,28 +100,25 @@ TEST(CampaignPlan, CommandLinesAreShellQuoted) {
 
 TEST(CampaignSpec, BadFilesAreNamed) {
   EXPECT_THAT(error_of("[sweep]\nv0 = [1]\ng_tilde = [0]\n"), HasSubstr("'campaign'"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "base = \"impact.toml\"\n", "")),
-              HasSubstr("campaign.base"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "g_tilde = [0, 1]", "g_tilde = [0]\ngravity = [0]")),
-              HasSubstr("exactly one of g_tilde"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "v0 = [0.8, 1.2, 1.6]", "v0 = [0.8, -1]")),
-              HasSubstr("sweep.v0"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "v0 = [0.8, 1.2, 1.6]", "v0 = [0.8, 0.8]")),
-              HasSubstr("listed twice"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "v0 = [0.8, 1.2, 1.6]", "v0 = [1.501, 1.502]")),
-              HasSubstr("same folder name 'P9230_g0_v1.50'"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "name = \"P9270\"", "name = \"P9230\"")),
-              HasSubstr("defined twice"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "name = \"P9270\"", "name = \"a/b\"")),
-              HasSubstr("beds[1].name"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "\"bed.count\" = 4000 }\n\n[summary]",
-                                "\"bed..count\" = 4000 }\n\n[summary]")),
-              HasSubstr("not a config key"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "\"output.trajectory_rate\"", "output.trajectory_rate")),
-              HasSubstr("quote dotted keys"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "jobs = 1", "jobs = 3")), HasSubstr("do not fit"));
-  EXPECT_THAT(error_of(replaced(kCampaign, "figures = false", "figure = false")),
-              HasSubstr("unknown key 'summary.figure'"));
+  struct Case {
+    const char *from, *to, *message;
+  };
+  const Case cases[] = {
+      {"base = \"impact.toml\"\n", "", "campaign.base"},
+      {"g_tilde = [0, 1]", "g_tilde = [0]\ngravity = [0]", "exactly one of g_tilde"},
+      {"v0 = [0.8, 1.2, 1.6]", "v0 = [0.8, -1]", "sweep.v0"},
+      {"v0 = [0.8, 1.2, 1.6]", "v0 = [0.8, 0.8]", "listed twice"},
+      {"v0 = [0.8, 1.2, 1.6]", "v0 = [1.501, 1.502]", "same folder name 'P9230_g0_v1.50'"},
+      {"name = \"P9270\"", "name = \"P9230\"", "defined twice"},
+      {"name = \"P9270\"", "name = \"a/b\"", "beds[1].name"},
+      {"\"bed.count\" = 4000 }\n\n[summary]", "\"bed..count\" = 4000 }\n\n[summary]",
+       "not a config key"},
+      {"\"output.trajectory_rate\"", "output.trajectory_rate", "quote dotted keys"},
+      {"jobs = 1", "jobs = 3", "do not fit"},
+      {"figures = false", "figure = false", "unknown key 'summary.figure'"},
+  };
+  for (const Case& c : cases)
+    EXPECT_THAT(error_of(replaced(kCampaign, c.from, c.to)), HasSubstr(c.message)) << c.to;
 }
 
 TEST(CampaignSpec, TheExamplesRead) {
