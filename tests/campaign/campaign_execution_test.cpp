@@ -53,8 +53,11 @@ TEST(Campaign, PreparesEachBedOnceRunsEveryPointAndSummarizes) {
   EXPECT_EQ(s.runs[0].material, "P9230");
   EXPECT_EQ(s.runs[0].bed, "P9230");
   ASSERT_EQ(s.laws.groups.size(), 4u);
-  for (const analysis::DragGroup& g : s.laws.groups)
-    if (g.g_tilde == 0.0) EXPECT_NEAR(g.cgd.mean, 1.2, 4 * g.cgd.error);  // 4σ of the mean
+  for (const analysis::DragGroup& g : s.laws.groups) {
+    if (g.g_tilde == 0.0) {
+      EXPECT_NEAR(g.cgd.mean, 1.2, 4 * g.cgd.error);  // 4σ of the weighted mean
+    }
+  }
   ASSERT_TRUE(s.laws.k && s.laws.c_inf);
   EXPECT_NEAR(s.laws.k->mean, 2.1, 4 * s.laws.k->error);
   EXPECT_NEAR(s.laws.c_inf->mean, 1.3, 4 * s.laws.c_inf->error);
@@ -125,6 +128,7 @@ TEST(Campaign, AFailedJobDoesNotStopTheOthers) {
   EXPECT_THAT(outcome.failures[0], HasSubstr("P9270_g1: preparation failed"));
   EXPECT_THAT(c.log.str(), HasSubstr("not run, its bed P9270_g1 failed"));
   EXPECT_EQ(outcome.runs_done, 8u);
+  EXPECT_EQ(outcome.beds_prepared, 3u);  // the failed one does not count
   ASSERT_TRUE(outcome.summary);
   EXPECT_EQ(outcome.summary->runs.size(), 8u);
 

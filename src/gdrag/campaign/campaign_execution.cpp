@@ -102,14 +102,14 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
     else if (needed[i])
       beds.push_back(i);
   }
-  outcome.beds_prepared = beds.size();
   journal.line(fmt::format(
-      "campaign: {} beds to prepare ({} ready), {} runs to do ({} finished), {} at a time on {} "
-      "threads each",
+      "campaign: beds: {} to prepare, {} ready; runs: {} to do, {} finished; {} at a time on "
+      "{} threads each",
       beds.size(), outcome.beds_reused, runs.size(), outcome.runs_skipped, plan.jobs,
       plan.threads_per_job));
 
   std::vector<char> bed_ok(plan.beds.size(), 1);
+  std::atomic<std::size_t> prepared{0};
   run_parallel(beds.size(), plan.jobs, [&](std::size_t k) {
     const BedJob& bed = plan.beds[beds[k]];
     write_bed_settings(bed);
@@ -118,7 +118,9 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
       if (!is_prepared(bed))
         fail("bed {}: the preparation ended without writing {}", bed.name, bed.checkpoint.string());
     });
+    if (bed_ok[beds[k]]) ++prepared;
   });
+  outcome.beds_prepared = prepared;
 
   std::atomic<std::size_t> done{0};
   run_parallel(runs.size(), plan.jobs, [&](std::size_t k) {

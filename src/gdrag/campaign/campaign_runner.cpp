@@ -16,13 +16,17 @@ extern char** environ;
 namespace gdrag::campaign {
 namespace {
 
-// The log's last non-empty line: usually the error that ended the job.
-std::string last_line(const std::filesystem::path& log) {
+// What the log says went wrong: its last line that mentions an error, else its first line
+// (a usage message ends in "Run with --help", which says nothing).
+std::string reason_in(const std::filesystem::path& log) {
   std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
-  return last;
+  std::string line, first, error;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (first.empty()) first = line;
+    if (line.find("error") != std::string::npos) error = line;
+  }
+  return error.empty() ? first : error;
 }
 
 // posix_spawn's file actions, released however the spawn ends.
@@ -78,9 +82,9 @@ void SubprocessRunner::execute(const std::vector<std::string>& arguments,
   const std::string how = WIFEXITED(status)
                               ? fmt::format("exited with code {}", WEXITSTATUS(status))
                               : fmt::format("was killed by signal {}", WTERMSIG(status));
-  const std::string tail = last_line(log);
+  const std::string reason = reason_in(log);
   fail("{}: {} {}; see {}{}", what, executable_.filename().string(), how, log_name,
-       tail.empty() ? "" : " (last line: " + tail + ")");
+       reason.empty() ? "" : " (" + reason + ")");
 }
 
 std::filesystem::path current_executable() {

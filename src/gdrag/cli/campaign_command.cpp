@@ -46,7 +46,7 @@ void add_campaign_command(CLI::App& app) {
       for (const std::string& line : pending.lines) fmt::print("{}\n", line);
       if (o->list && pending.beds_missing > 0)
         fmt::print(stderr,
-                   "note: {} beds these runs start from are not prepared yet: run the lines of "
+                   "note: beds these runs start from are not prepared yet ({}): run the lines of "
                    "`gdrag campaign {} --list-beds` first\n",
                    pending.beds_missing, o->file);
       return;
@@ -56,7 +56,7 @@ void add_campaign_command(CLI::App& app) {
     if (!o->no_summary) summary = spec.summary;
     const campaign::CampaignOutcome outcome =
         campaign::execute_campaign(plan, runner, summary, std::cout);
-    fmt::print("campaign: {} beds prepared, {} reused; {} runs done, {} already finished\n",
+    fmt::print("campaign: beds: {} prepared, {} reused; runs: {} done, {} already finished\n",
                outcome.beds_prepared, outcome.beds_reused, outcome.runs_done, outcome.runs_skipped);
     if (outcome.summary) {
       for (const auto& g : outcome.summary->laws.groups)
