@@ -1,7 +1,10 @@
 #include <fmt/format.h>
 
 #include "gdrag/cli/cli_support.hpp"
+#include "gdrag/core/error.hpp"
 #include "gdrag/io/config.hpp"
+#include "gdrag/scenario/impact_run.hpp"
+#include "gdrag/scenario/impact_spec.hpp"
 #include "gdrag/scenario/run.hpp"
 #include "gdrag/scenario/simulation_spec.hpp"
 
@@ -15,6 +18,7 @@ void add_bench_command(CLI::App& app) {
     std::uint64_t steps = 2000;
     std::uint64_t warmup = 200;
     int threads = 0;
+    std::string from;
   };
   auto o = std::make_shared<Options>();
   command->add_option("config", o->config, "The config (TOML) whose initial state is timed")
@@ -22,14 +26,28 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--steps", o->steps, "Timed steps")->capture_default_str();
   command->add_option("--warmup", o->warmup, "Untimed steps first")->capture_default_str();
   command->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
+  command->add_option("--from", o->from,
+                      "Impact configs: the bed checkpoint to start from (else it is prepared)");
   set_action(*command, [o] {
     const io::ConfigDocument document = io::ConfigDocument::load(o->config);
-    const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
-    document.root().reject_unknown_keys();
-    const scenario::BenchResult r =
-        scenario::bench_simulation(spec, o->steps, o->warmup, o->threads);
+    scenario::BenchResult r;
+    double dt = 0.0;
+    if (scenario::is_impact_config(document)) {
+      const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
+      document.root().reject_unknown_keys();
+      std::optional<std::filesystem::path> from;
+      if (!o->from.empty()) from = o->from;
+      r = scenario::bench_impact(spec, from, o->steps, o->warmup, o->threads);
+      dt = spec.simulation.engine.dt;
+    } else {
+      if (!o->from.empty()) fail("--from: '{}' is not an impact config", o->config);
+      const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
+      document.root().reject_unknown_keys();
+      r = scenario::bench_simulation(spec, o->steps, o->warmup, o->threads);
+      dt = spec.engine.dt;
+    }
     fmt::print("gdrag bench: {} particles, {} steps after {} warm-up, {} threads, dt = {:.4g} s\n",
-               r.particles, r.steps, o->warmup, r.threads, spec.engine.dt);
+               r.particles, r.steps, o->warmup, r.threads, dt);
     fmt::print(
         "  {:.3f} s wall time; {} list rebuilds, {} large-list refreshes; {} contacts at the end\n",
         r.wall_time, r.neighbors.rebuilds, r.neighbors.large_refreshes, r.contacts);

@@ -40,11 +40,9 @@ int use_threads(int threads) {
   return omp_get_max_threads();
 }
 
-BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, std::uint64_t warmup,
-                             int threads) {
+BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t warmup) {
   BenchResult result;
-  result.threads = use_threads(threads);
-  dem::Engine engine = make_engine(spec);
+  result.threads = omp_get_max_threads();
   engine.run(warmup);
   const dem::NeighborStats before = engine.neighbor_stats();
   const auto start = std::chrono::steady_clock::now();
@@ -60,6 +58,13 @@ BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, st
   result.neighbors.large_refreshes -= before.large_refreshes;
   result.contacts = engine.contact_count();
   return result;
+}
+
+BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, std::uint64_t warmup,
+                             int threads) {
+  use_threads(threads);
+  dem::Engine engine = make_engine(spec);
+  return bench_engine(engine, steps, warmup);
 }
 
 RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) {

@@ -38,6 +38,9 @@ struct BenchResult {
   std::size_t contacts = 0;
 };
 
+// Runs `warmup` steps of `engine` untimed, then times `steps` (threads: as set now).
+BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t warmup);
+
 // Sets the configured state up, runs `warmup` steps untimed (as the peers' inputs do), then
 // times `steps` steps.
 BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, std::uint64_t warmup,

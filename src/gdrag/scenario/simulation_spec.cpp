@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/scenario/material_presets.hpp"
 #include "gdrag/scenario/packing_file.hpp"
 
 namespace gdrag::scenario {
@@ -13,13 +14,19 @@ namespace {
 
 dem::Material read_material(const io::ConfigTable& t) {
   dem::Material m;
-  m.name = t.string("name");
-  m.density = t.number("density");
-  m.youngs_modulus = t.number("youngs_modulus");
-  m.poisson_ratio = t.number("poisson_ratio");
-  m.restitution = t.number("restitution");
-  m.friction = t.number("friction");
-  m.rolling_friction = t.number_or("rolling_friction", 0.0);
+  const std::optional<std::string> preset = t.optional_string("preset");
+  if (preset) m = material_preset(*preset, t);
+  m.name = preset ? t.string_or("name", *preset) : t.string("name");
+  // Without a preset every value is required; with one, each given value overrides it.
+  auto value = [&](const std::string& key, double preset_value) {
+    return preset ? t.number_or(key, preset_value) : t.number(key);
+  };
+  m.density = value("density", m.density);
+  m.youngs_modulus = value("youngs_modulus", m.youngs_modulus);
+  m.poisson_ratio = value("poisson_ratio", m.poisson_ratio);
+  m.restitution = value("restitution", m.restitution);
+  m.friction = value("friction", m.friction);
+  m.rolling_friction = t.number_or("rolling_friction", m.rolling_friction);
   if (!(m.density > 0)) t.fail_at("density", fmt::format("must be positive (got {})", m.density));
   if (!(m.youngs_modulus > 0))
     t.fail_at("youngs_modulus", fmt::format("must be positive (got {})", m.youngs_modulus));
@@ -31,16 +38,6 @@ dem::Material read_material(const io::ConfigTable& t) {
   if (!(m.rolling_friction >= 0))
     t.fail_at("rolling_friction", fmt::format("must be >= 0 (got {})", m.rolling_friction));
   return m;
-}
-
-dem::MaterialId material_named(const io::ConfigTable& t, const std::string& key,
-                               const std::vector<dem::Material>& materials) {
-  const std::string name = t.string(key);
-  for (std::size_t i = 0; i < materials.size(); ++i)
-    if (materials[i].name == name) return static_cast<dem::MaterialId>(i);
-  std::vector<std::string> names;
-  for (const auto& m : materials) names.push_back(m.name);
-  t.fail_at(key, fmt::format("no material named '{}' (defined: {})", name, fmt::join(names, ", ")));
 }
 
 dem::PairOverride read_pair(const io::ConfigTable& t, const std::vector<dem::Material>& materials) {
@@ -74,7 +71,20 @@ Vec3 unit_vector(const io::ConfigTable& t, const std::string& key, const Vec3& f
   return v.normalized();
 }
 
-dem::Wall read_wall(const io::ConfigTable& t, const std::vector<dem::Material>& materials) {
+}  // namespace
+
+dem::MaterialId material_named(const io::ConfigTable& t, const std::string& key,
+                               const dem::MaterialTable& materials) {
+  const std::string name = t.string(key);
+  if (auto id = materials.find(name)) return *id;
+  std::vector<std::string> names;
+  for (const auto& m : materials.materials()) names.push_back(m.name);
+  t.fail_at(key, fmt::format("no material named '{}' (defined: {})", name, fmt::join(names, ", ")));
+}
+
+namespace {
+
+dem::Wall read_wall(const io::ConfigTable& t, const dem::MaterialTable& materials) {
   dem::Wall w;
   const std::string type = t.string("type");
   w.material = material_named(t, "material", materials);
@@ -186,16 +196,21 @@ void check_no_initial_overlaps(const dem::ParticleStore& particles,
   }
 }
 
-std::string content_hash(const std::string& text) {
+std::uint64_t fnv1a64(std::string_view bytes) {
   std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) {
+  for (unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ull;
   }
-  return fmt::format("fnv1a64:{:016x}", h);
+  return h;
 }
 
-SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
+std::string content_hash(const std::string& text) {
+  return fmt::format("fnv1a64:{:016x}", fnv1a64(text));
+}
+
+SimulationSpec read_engine_setup(const io::ConfigDocument& document,
+                                 const io::ConfigTable& simulation) {
   const io::ConfigTable& root = document.root();
   SimulationSpec spec;
   spec.config_hash = content_hash(document.text());
@@ -213,42 +228,11 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
   std::vector<dem::PairOverride> overrides;
   for (const io::ConfigTable* t : root.tables("pairs"))
     overrides.push_back(read_pair(*t, materials));
-  const io::ConfigTable& simulation = root.table("simulation");
   spec.materials = dem::MaterialTable(materials, overrides, read_coulomb_limit(simulation));
 
   for (const io::ConfigTable* t : root.tables("walls"))
-    spec.walls.push_back(read_wall(*t, materials));
+    spec.walls.push_back(read_wall(*t, spec.materials));
 
-  std::int64_t id = 0;
-  for (const io::ConfigTable* t : root.tables("particles")) {
-    const double radius = t->number("radius");
-    if (!(radius > 0)) t->fail_at("radius", fmt::format("must be positive (got {})", radius));
-    const dem::MaterialId mat = material_named(*t, "material", materials);
-    const Vec3 x = t->vec3("position");
-    const Vec3 v = t->vec3_or("velocity", Vec3::Zero());
-    const Vec3 w = t->vec3_or("angular_velocity", Vec3::Zero());
-    if (auto mass = t->optional_number("mass")) {
-      if (!(*mass > 0)) t->fail_at("mass", fmt::format("must be positive (got {})", *mass));
-      spec.particles.add_with_mass(x, v, w, radius, *mass, mat, id);
-    } else {
-      spec.particles.add(x, v, w, radius, materials[mat].density, mat, id);
-    }
-    if (t->boolean_or("fixed", false)) spec.particles.fix(spec.particles.size() - 1);
-    ++id;
-  }
-  check_no_initial_overlaps(spec.particles, spec.walls);
-  // A packing from a file is settled: its grains touch each other and the walls by design.
-  if (const io::ConfigTable* bed = root.optional_table("bed")) {
-    const dem::MaterialId mat = material_named(*bed, "material", materials);
-    const std::filesystem::path file = document.resolve(bed->string("from"));
-    read_packing_csv(file, mat, materials[mat].density, id, spec.particles);
-  }
-
-  spec.rayleigh_time = smallest_rayleigh_time(spec.particles, spec.materials);
-  spec.engine.dt = resolve_time_step(simulation, spec.rayleigh_time);
-  spec.duration = simulation.number("duration");
-  if (!(spec.duration > 0))
-    simulation.fail_at("duration", fmt::format("must be positive (got {})", spec.duration));
   const std::int64_t seed = simulation.integer_or("seed", 0);
   if (seed < 0) simulation.fail_at("seed", "must be >= 0");
   spec.seed = static_cast<std::uint64_t>(seed);
@@ -270,6 +254,49 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
     if (spec.engine.skin < 0) neighbor->fail_at("skin", "must be >= 0 (0: automatic)");
     if (!(spec.engine.large_ratio >= 1)) neighbor->fail_at("large_ratio", "must be >= 1");
   }
+  return spec;
+}
+
+void finish_time_settings(const io::ConfigTable& simulation, SimulationSpec& spec) {
+  spec.rayleigh_time = smallest_rayleigh_time(spec.particles, spec.materials);
+  spec.engine.dt = resolve_time_step(simulation, spec.rayleigh_time);
+  spec.duration = simulation.number("duration");
+  if (!(spec.duration > 0))
+    simulation.fail_at("duration", fmt::format("must be positive (got {})", spec.duration));
+}
+
+SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
+  const io::ConfigTable& root = document.root();
+  const io::ConfigTable& simulation = root.table("simulation");
+  SimulationSpec spec = read_engine_setup(document, simulation);
+  const dem::MaterialTable& materials = spec.materials;
+
+  std::int64_t id = 0;
+  for (const io::ConfigTable* t : root.tables("particles")) {
+    const double radius = t->number("radius");
+    if (!(radius > 0)) t->fail_at("radius", fmt::format("must be positive (got {})", radius));
+    const dem::MaterialId mat = material_named(*t, "material", materials);
+    const Vec3 x = t->vec3("position");
+    const Vec3 v = t->vec3_or("velocity", Vec3::Zero());
+    const Vec3 w = t->vec3_or("angular_velocity", Vec3::Zero());
+    if (auto mass = t->optional_number("mass")) {
+      if (!(*mass > 0)) t->fail_at("mass", fmt::format("must be positive (got {})", *mass));
+      spec.particles.add_with_mass(x, v, w, radius, *mass, mat, id);
+    } else {
+      spec.particles.add(x, v, w, radius, materials.material(mat).density, mat, id);
+    }
+    if (t->boolean_or("fixed", false)) spec.particles.fix(spec.particles.size() - 1);
+    ++id;
+  }
+  check_no_initial_overlaps(spec.particles, spec.walls);
+  // A packing from a file is settled: its grains touch each other and the walls by design.
+  if (const io::ConfigTable* bed = root.optional_table("bed")) {
+    const dem::MaterialId mat = material_named(*bed, "material", materials);
+    const std::filesystem::path file = document.resolve(bed->string("from"));
+    read_packing_csv(file, mat, materials.material(mat).density, id, spec.particles);
+  }
+  finish_time_settings(simulation, spec);
+
   if (const io::ConfigTable* output = root.optional_table("output")) {
     const std::int64_t every = output->integer_or("particles_every", 0);
     if (every < 0)

@@ -4,6 +4,7 @@
 // to become a dem::Engine.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gdrag/dem/engine.hpp"
@@ -32,8 +33,21 @@ struct SimulationSpec {
   std::string config_hash;     // of the config text
 };
 
-// Reads the engine's part of a config. Checks every value; leaves unknown-key checking to the
-// caller (other readers may consume more tables of the same file).
+// Reads what every config shares: [[materials]] (with presets), [[pairs]], [[walls]],
+// [simulation] seed and laws, [gravity], [neighbor]. Particles, dt and duration stay unset.
+// `simulation` is the document's [simulation] table, which the caller reads on (a table's keys
+// must all be read through one ConfigTable for the unknown-key check).
+SimulationSpec read_engine_setup(const io::ConfigDocument& document,
+                                 const io::ConfigTable& simulation);
+// Resolves [simulation] dt (against the Rayleigh time of spec.particles) and duration.
+void finish_time_settings(const io::ConfigTable& simulation, SimulationSpec& spec);
+
+// The material that `key` of `t` names, or a UserError listing the defined ones.
+dem::MaterialId material_named(const io::ConfigTable& t, const std::string& key,
+                               const dem::MaterialTable& materials);
+
+// Reads the engine's part of a plain config (issue 2's `gdrag run`). Checks every value; leaves
+// unknown-key checking to the caller (other readers may consume more tables of the same file).
 SimulationSpec read_simulation_spec(const io::ConfigDocument& document);
 
 // The smallest Rayleigh time of the particles in `spec`, and the step the config asked for.
@@ -45,6 +59,8 @@ double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time
 void check_no_initial_overlaps(const dem::ParticleStore& particles,
                                const std::vector<dem::Wall>& walls);
 
+// FNV-1a, 64 bits: a checksum for configs and checkpoints (not a cryptographic hash).
+std::uint64_t fnv1a64(std::string_view bytes);
 // "fnv1a64:0123456789abcdef" of a text.
 std::string content_hash(const std::string& text);
 

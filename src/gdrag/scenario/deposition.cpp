@@ -1,0 +1,142 @@
+#include "gdrag/scenario/deposition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "gdrag/core/error.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+// A relative gap left between touching grains so that round-off never makes an overlap.
+constexpr double kContactGap = 1e-9;
+
+// Height of a sphere of radius r resting on top of a sphere at (c, rc), horizontal distance²
+// h2 between their centres; -inf if they cannot touch.
+double resting_on(const Vec3& c, double rc, double r, double h2) {
+  const double reach = (r + rc) * (1 + kContactGap);
+  if (h2 >= reach * reach) return -std::numeric_limits<double>::infinity();
+  return c.z() + std::sqrt(reach * reach - h2);
+}
+
+// Uniform doubles in [0, 1) from the generator's bits, the same on every standard library.
+double unit_uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+// Columns of a 2D grid over the container: each holds its grains sorted by height, so a query
+// scans from the top and stops once no lower grain can reach higher than the best so far.
+class ColumnGrid {
+ public:
+  ColumnGrid(const Vec3& centre, double half_width, double cell, double max_radius)
+      : x0_(centre.x() - half_width),
+        y0_(centre.y() - half_width),
+        cell_(cell),
+        max_radius_(max_radius),
+        n_(static_cast<std::int64_t>(std::ceil(2 * half_width / cell)) + 1),
+        columns_(static_cast<std::size_t>(n_ * n_)) {}
+
+  // Lowest height above `floor` for a sphere of radius r centred above (x, y).
+  double rest_height(double x, double y, double r, double floor,
+                     const std::vector<DepositedGrain>& grains) const {
+    double best = floor;
+    const std::int64_t cx = column_of(x - x0_), cy = column_of(y - y0_);
+    for (std::int64_t j = std::max<std::int64_t>(cy - 1, 0); j <= std::min(cy + 1, n_ - 1); ++j)
+      for (std::int64_t i = std::max<std::int64_t>(cx - 1, 0); i <= std::min(cx + 1, n_ - 1); ++i) {
+        const std::vector<std::uint32_t>& column = columns_[j * n_ + i];
+        for (auto it = column.rbegin(); it != column.rend(); ++it) {
+          const DepositedGrain& g = grains[*it];
+          if (g.position.z() + r + max_radius_ <= best) break;
+          const double dx = g.position.x() - x, dy = g.position.y() - y;
+          best = std::max(best, resting_on(g.position, g.radius, r, dx * dx + dy * dy));
+        }
+      }
+    return best;
+  }
+
+  void insert(std::uint32_t index, const std::vector<DepositedGrain>& grains) {
+    const DepositedGrain& g = grains[index];
+    std::vector<std::uint32_t>& column =
+        columns_[column_of(g.position.y() - y0_) * n_ + column_of(g.position.x() - x0_)];
+    auto at = column.end();
+    while (at != column.begin() && grains[*(at - 1)].position.z() > g.position.z()) --at;
+    column.insert(at, index);
+  }
+
+ private:
+  std::int64_t column_of(double offset) const {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(offset / cell_), 0, n_ - 1);
+  }
+
+  double x0_, y0_, cell_, max_radius_;
+  std::int64_t n_;
+  std::vector<std::vector<std::uint32_t>> columns_;
+};
+
+}  // namespace
+
+std::vector<DepositedGrain> deposit_grains(const DepositionSpec& spec, std::uint64_t seed) {
+  if (!(spec.radius_min > 0 && spec.radius_max >= spec.radius_min))
+    fail("deposition: radii must satisfy 0 < radius_min <= radius_max");
+  if (!(spec.container_radius > 2 * spec.radius_max))
+    fail("deposition: the container radius {} m must exceed a grain diameter {} m",
+         spec.container_radius, 2 * spec.radius_max);
+  if (spec.count.has_value() == spec.fill_height.has_value())
+    fail("deposition: give either a grain count or a fill height");
+  std::mt19937_64 rng(seed);
+  ColumnGrid grid(spec.axis_point, spec.container_radius, 2 * spec.radius_max, spec.radius_max);
+  std::vector<DepositedGrain> grains;
+  const double fill_top = spec.floor_z + spec.fill_height.value_or(0.0);
+  // A count the container cannot hold would grow the pile forever: cap it at a bed height of
+  // a hundred container radii.
+  const double height_cap = spec.floor_z + 100 * spec.container_radius;
+  // A fill ends when this many grains in a row find no spot below the fill height: the top
+  // layer's last holes are small, and one miss does not mean the layer is full.
+  constexpr int kFillMisses = 64;
+  int misses = 0;
+  while (!spec.count || grains.size() < *spec.count) {
+    const double r = spec.radius_min + (spec.radius_max - spec.radius_min) * unit_uniform(rng);
+    const double reach = spec.container_radius - r * (1 + kContactGap);
+    DepositedGrain best{Vec3::Zero(), r};
+    double best_z = std::numeric_limits<double>::infinity();
+    for (int t = 0; t < spec.trials; ++t) {
+      // A uniform spot in the disc the grain's centre may occupy.
+      const double rho = reach * std::sqrt(unit_uniform(rng));
+      const double phi = 2 * std::numbers::pi * unit_uniform(rng);
+      const double x = spec.axis_point.x() + rho * std::cos(phi);
+      const double y = spec.axis_point.y() + rho * std::sin(phi);
+      const double z = grid.rest_height(x, y, r, spec.floor_z + r * (1 + kContactGap), grains);
+      if (z < best_z) {
+        best_z = z;
+        best.position = Vec3(x, y, z);
+      }
+    }
+    if (spec.fill_height && best_z + r > fill_top) {
+      if (++misses == kFillMisses) break;
+      continue;
+    }
+    misses = 0;
+    if (best_z > height_cap)
+      fail("deposition: {} grains do not fit in a container of radius {} m", *spec.count,
+           spec.container_radius);
+    grains.push_back(best);
+    grid.insert(static_cast<std::uint32_t>(grains.size() - 1), grains);
+  }
+  return grains;
+}
+
+double clearance_height(const dem::ParticleStore& particles, double x, double y, double radius,
+                        double floor) {
+  double best = floor;
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const double dx = particles.position[k].x() - x, dy = particles.position[k].y() - y;
+    best = std::max(
+        best, resting_on(particles.position[k], particles.radius[k], radius, dx * dx + dy * dy));
+  }
+  return best;
+}
+
+}  // namespace gdrag::scenario

@@ -1,0 +1,187 @@
+#include "gdrag/scenario/gravity_protocol.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "gdrag/core/error.hpp"
+#include "gdrag/scenario/deposition.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The criterion must hold at this many checks in a row: a grain at the top of a bounce has no
+// kinetic energy for an instant.
+constexpr int kCalmChecks = 2;
+
+// The settle criterion under gravity g: after the time to fall one mean grain diameter, the mean
+// kinetic energy per grain is below settle_energy × m̄ g d̄ (the work of lifting a grain by its
+// diameter).
+class SettleCriterion {
+ public:
+  SettleCriterion(const dem::ParticleStore& p, double g) {
+    double mass = 0.0, diameter = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      mass += p.mass[k];
+      diameter += 2 * p.radius[k];
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(p.size(), 1));
+    energy_scale_ = (mass / n) * g * (diameter / n);
+    earliest_ = g > 0 ? std::sqrt(2 * (diameter / n) / g) : INFINITY;
+  }
+  bool possible() const { return std::isfinite(earliest_); }
+  double earliest() const { return earliest_; }
+  // Mean kinetic energy per grain over m̄ g d̄.
+  double kinetic_ratio(const dem::Engine& engine) const {
+    const dem::EnergyReport e = engine.energy();
+    const double per_grain =
+        (e.translational + e.rotational) / static_cast<double>(engine.particles().size());
+    return per_grain / energy_scale_;
+  }
+
+ private:
+  double energy_scale_ = 0.0;
+  double earliest_ = INFINITY;
+};
+
+double mean_height(const dem::ParticleStore& p, double floor_z) {
+  double sum = 0.0;
+  for (const Vec3& x : p.position) sum += x.z() - floor_z;
+  return sum / static_cast<double>(p.size());
+}
+
+std::uint64_t steps_per_check(const dem::Engine& engine) {
+  return std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(kCheckInterval / engine.settings().dt)));
+}
+
+}  // namespace
+
+io::Json stage_json(const StageReport& r) {
+  io::Json j{{"stage", r.stage},
+             {"ended_by", r.ended_by},
+             {"steps", r.steps},
+             {"simulated_time", r.simulated_time},
+             {"wall_time", r.wall_time},
+             {"particle_steps_per_second",
+              r.wall_time > 0 ? static_cast<double>(r.steps * r.particles) / r.wall_time : 0.0}};
+  for (const auto& [key, value] : r.details.items()) j[key] = value;
+  return j;
+}
+
+dem::Engine build_bed(const ImpactSpec& spec) {
+  dem::ParticleStore grains = spec.simulation.particles;
+  if (spec.bed.source == BedSpec::Source::deposition) {
+    const double density = spec.simulation.materials.material(spec.bed.material).density;
+    std::int64_t id = 0;
+    for (const DepositedGrain& g : deposit_grains(spec.bed.deposition, spec.simulation.seed))
+      grains.add(g.position, Vec3::Zero(), Vec3::Zero(), g.radius, density, spec.bed.material,
+                 id++);
+  } else if (spec.bed.source == BedSpec::Source::checkpoint) {
+    fail("build_bed: a bed from a checkpoint is loaded, not built");
+  }
+  check_no_initial_overlaps(grains, spec.simulation.walls);
+  dem::EngineSettings settings = spec.simulation.engine;
+  settings.gravity = -spec.bed.preparation_gravity * Vec3::UnitZ();
+  return dem::Engine(std::move(grains), spec.simulation.walls, spec.simulation.materials, settings);
+}
+
+StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progress) {
+  StageReport report;
+  report.stage = "settle";
+  report.particles = engine.particles().size();
+  engine.set_gravity(-bed.preparation_gravity * Vec3::UnitZ());
+  const SettleCriterion criterion(engine.particles(), bed.preparation_gravity);
+  if (!criterion.possible()) {
+    report.ended_by = "no preparation gravity: the bed is used as placed";
+    return report;
+  }
+  const auto start = Clock::now();
+  const double t0 = engine.time();
+  const std::uint64_t check = steps_per_check(engine);
+  progress.begin("settle", bed.settle_time_limit, engine.particles().size());
+  double ratio = INFINITY;
+  int calm_checks = 0;
+  while (true) {
+    engine.run(check);
+    report.steps += check;
+    const double t = engine.time() - t0;
+    progress.update(t, report.steps);
+    if (t >= criterion.earliest()) {
+      ratio = criterion.kinetic_ratio(engine);
+      calm_checks = ratio < bed.settle_energy ? calm_checks + 1 : 0;
+    }
+    if (calm_checks == kCalmChecks) {
+      report.ended_by = fmt::format("settled (kinetic energy {:.3g} m g d per grain)", ratio);
+      break;
+    }
+    if (t >= bed.settle_time_limit) {
+      ratio = criterion.kinetic_ratio(engine);
+      report.ended_by = fmt::format(
+          "time limit {} s (not settled: kinetic energy {:.3g} m g d per grain, criterion {:.3g})",
+          bed.settle_time_limit, ratio, bed.settle_energy);
+      break;
+    }
+  }
+  report.simulated_time = engine.time() - t0;
+  report.wall_time = seconds_since(start);
+  report.details = {{"gravity", bed.preparation_gravity},
+                    {"kinetic_energy_per_grain_over_mgd", ratio},
+                    {"settled", ratio < bed.settle_energy}};
+  progress.end(report.ended_by);
+  return report;
+}
+
+StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, const BedSpec& bed,
+                      const BedRegion& region, const Vec3& gravity, Progress& progress) {
+  StageReport report;
+  report.stage = "relax";
+  report.particles = engine.particles().size();
+  engine.set_gravity(gravity);
+  const SettleCriterion criterion(engine.particles(), gravity.norm());
+  const auto start = Clock::now();
+  const double t0 = engine.time();
+  const double h0 = mean_height(engine.particles(), region.floor_z);
+  const std::uint64_t check = steps_per_check(engine);
+  double expansion = 0.0;
+  int calm_checks = 0;
+  report.ended_by = "no relaxation (duration 0)";
+  progress.begin("relax", relaxation.duration, engine.particles().size());
+  while (engine.time() - t0 < relaxation.duration) {
+    engine.run(check);
+    report.steps += check;
+    const double t = engine.time() - t0;
+    progress.update(t, report.steps);
+    expansion = mean_height(engine.particles(), region.floor_z) / h0 - 1;
+    if (expansion >= relaxation.expansion) {
+      report.ended_by = fmt::format("expanded by {:.2f} %", 100 * expansion);
+      break;
+    }
+    if (criterion.possible() && t >= criterion.earliest())
+      calm_checks = criterion.kinetic_ratio(engine) < bed.settle_energy ? calm_checks + 1 : 0;
+    if (calm_checks == kCalmChecks) {
+      report.ended_by = "settled at the impact's gravity";
+      break;
+    }
+    if (t >= relaxation.duration)
+      report.ended_by =
+          fmt::format("duration {} s (expanded by {:.2f} %)", relaxation.duration, 100 * expansion);
+  }
+  if (relaxation.quench) engine.zero_velocities();
+  report.simulated_time = engine.time() - t0;
+  report.wall_time = seconds_since(start);
+  report.details = {{"gravity", gravity.norm()},
+                    {"expansion", expansion},
+                    {"quenched", relaxation.quench},
+                    {"contacts_at_end", engine.contact_count()}};
+  progress.end(report.ended_by + (relaxation.quench ? "; quenched" : ""));
+  return report;
+}
+
+}  // namespace gdrag::scenario

@@ -1,0 +1,231 @@
+#include "gdrag/scenario/impact_run.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "gdrag/core/error.hpp"
+#include "gdrag/core/version.hpp"
+#include "gdrag/io/atomic_file.hpp"
+#include "gdrag/io/snapshot.hpp"
+#include "gdrag/io/trajectory.hpp"
+#include "gdrag/scenario/checkpoint.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// How far a bed has come through the gravity protocol.
+enum class BedStage { settled, relaxed };
+
+io::Json vec_json(const Vec3& v) {
+  return io::Json::array({v.x(), v.y(), v.z()});
+}
+
+Vec3 vec_from(const io::Json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
+
+// A bed and what the scenario knows about it: what checkpoints carry beside the engine.
+struct PreparedBed {
+  explicit PreparedBed(dem::Engine e) : engine(std::move(e)) {}
+  dem::Engine engine;
+  BedStage stage = BedStage::settled;
+  BedRegion region;
+  std::optional<double> floor_z;
+  std::string origin_config_hash;
+  std::uint64_t seed = 0;
+  io::Json history = io::Json::array();  // the stages that made it, oldest first
+
+  io::Json state() const {
+    return {{"format", "gdrag bed"},
+            {"stage", stage == BedStage::settled ? "settled" : "relaxed"},
+            {"gravity", vec_json(engine.settings().gravity)},
+            {"region",
+             {{"axis_point", vec_json(region.axis_point)},
+              {"radius", region.radius},
+              {"floor_z", region.floor_z}}},
+            {"floor_z", floor_z ? io::Json(*floor_z) : io::Json(nullptr)},
+            {"config_hash", origin_config_hash},
+            {"seed", seed},
+            {"stages", history}};
+  }
+};
+
+PreparedBed bed_from_checkpoint(const std::filesystem::path& file) {
+  Checkpoint c = read_checkpoint(file);
+  try {
+    const io::Json& s = c.state;
+    if (s.at("format") != "gdrag bed") fail("not a bed checkpoint");
+    PreparedBed bed(std::move(c.engine));
+    bed.stage = s.at("stage") == "relaxed" ? BedStage::relaxed : BedStage::settled;
+    const io::Json& region = s.at("region");
+    bed.region = {vec_from(region.at("axis_point")), region.at("radius").get<double>(),
+                  region.at("floor_z").get<double>()};
+    if (!s.at("floor_z").is_null()) bed.floor_z = s.at("floor_z").get<double>();
+    bed.origin_config_hash = s.at("config_hash").get<std::string>();
+    bed.seed = s.at("seed").get<std::uint64_t>();
+    bed.history = s.at("stages");
+    return bed;
+  } catch (const io::Json::exception& e) {
+    fail("{}: the checkpoint's scenario state is incomplete ({})", file.string(), e.what());
+  }
+}
+
+bool same_material(const dem::Material& a, const dem::Material& b) {
+  return a.name == b.name && a.density == b.density && a.youngs_modulus == b.youngs_modulus &&
+         a.poisson_ratio == b.poisson_ratio && a.restitution == b.restitution &&
+         a.friction == b.friction && a.rolling_friction == b.rolling_friction;
+}
+
+// A checkpoint serves a config whose materials and time step are its own.
+void check_compatible(const PreparedBed& bed, const ImpactSpec& spec,
+                      const std::filesystem::path& file) {
+  const auto& mine = spec.simulation.materials.materials();
+  const auto& theirs = bed.engine.materials().materials();
+  if (mine.size() != theirs.size())
+    fail("{}: the checkpoint has {} materials, the config {}", file.string(), theirs.size(),
+         mine.size());
+  for (std::size_t k = 0; k < mine.size(); ++k)
+    if (!same_material(mine[k], theirs[k]))
+      fail("{}: material {} ('{}') differs between the checkpoint and the config", file.string(), k,
+           mine[k].name);
+  const double dt = bed.engine.settings().dt;
+  if (spec.simulation.engine.dt > 0 && spec.simulation.engine.dt != dt)
+    fail("{}: the checkpoint's time step is {} s, the config's {} s", file.string(), dt,
+         spec.simulation.engine.dt);
+}
+
+std::filesystem::path checkpoint_source(const ImpactSpec& spec,
+                                        const std::optional<std::filesystem::path>& from) {
+  if (from) return *from;
+  if (spec.bed.source == BedSpec::Source::checkpoint) return spec.bed.file;
+  return {};
+}
+
+// Brings a bed to the relaxed stage at the impact's gravity: loads or builds it, settles,
+// relaxes, and (with an out_dir) saves a checkpoint after each stage it did.
+PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesystem::path>& from,
+                        const std::filesystem::path& out_dir, Progress& progress,
+                        std::vector<StageReport>& stages,
+                        std::vector<std::filesystem::path>& checkpoints) {
+  const std::filesystem::path source = checkpoint_source(spec, from);
+  std::optional<PreparedBed> bed;
+  if (!source.empty()) {
+    bed.emplace(bed_from_checkpoint(source));
+    check_compatible(*bed, spec, source);
+  } else {
+    if (!spec.region) fail("the bed has no region to measure");
+    bed.emplace(build_bed(spec));
+    bed->region = *spec.region;
+    bed->floor_z = spec.floor_z;
+    bed->origin_config_hash = spec.simulation.config_hash;
+    bed->seed = spec.simulation.seed;
+    stages.push_back(settle_bed(bed->engine, spec.bed, progress));
+    bed->history.push_back(stage_json(stages.back()));
+    if (!out_dir.empty()) {
+      checkpoints.push_back(out_dir / "prepared.gdck");
+      write_checkpoint(checkpoints.back(), bed->state(), bed->engine);
+    }
+  }
+  const Vec3 gravity = spec.simulation.engine.gravity;
+  if (bed->stage == BedStage::relaxed) {
+    if (bed->engine.settings().gravity != gravity)
+      fail(
+          "{}: the bed was relaxed at gravity [{}] m/s², the config's impact gravity is [{}]; "
+          "start from the bed's prepared.gdck instead",
+          source.string(), fmt::join(bed->engine.settings().gravity, ", "),
+          fmt::join(gravity, ", "));
+    return std::move(*bed);
+  }
+  stages.push_back(
+      relax_bed(bed->engine, spec.relaxation, spec.bed, bed->region, gravity, progress));
+  bed->history.push_back(stage_json(stages.back()));
+  bed->stage = BedStage::relaxed;
+  if (!out_dir.empty()) {
+    checkpoints.push_back(out_dir / "relaxed.gdck");
+    write_checkpoint(checkpoints.back(), bed->state(), bed->engine);
+  }
+  return std::move(*bed);
+}
+
+BedMetrics measure(const PreparedBed& bed) {
+  BedMetrics m = measure_bed(bed.engine.particles(), bed.region);
+  m.contacts = bed.engine.contact_count();
+  return m;
+}
+
+}  // namespace
+
+ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& options) {
+  ImpactRunResult result;
+  result.threads = use_threads(options.threads);
+  io::ensure_directory(options.out_dir);
+  Progress progress(options.progress);
+  const auto start = Clock::now();
+  PreparedBed bed = prepare_bed(spec, options.from_checkpoint, options.out_dir, progress,
+                                result.stages, result.checkpoints);
+  result.bed = measure(bed);
+
+  io::Json summary{{"version", kVersion},
+                   {"config_hash", spec.simulation.config_hash},
+                   {"seed", bed.seed},
+                   {"threads", result.threads},
+                   {"dt", bed.engine.settings().dt}};
+  if (const auto source = checkpoint_source(spec, options.from_checkpoint); !source.empty())
+    summary["from_checkpoint"] = source.string();
+  if (spec.projectile) {
+    ImpactContext context{spec, bed.region, result.bed, options.out_dir};
+    ImpactOutcome& impact = result.impact.emplace(run_impact_stage(bed.engine, context, progress));
+    result.stages.push_back(impact.stage);
+    io::write_trajectory(options.out_dir / "trajectory.csv", impact.trajectory);
+    if (!impact.snapshots.empty()) io::write_pvd(options.out_dir / "impact.pvd", impact.snapshots);
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+
+  std::uint64_t steps = 0;
+  double particle_steps = 0.0;
+  io::Json stages = io::Json::array();
+  for (const StageReport& s : result.stages) {
+    steps += s.steps;
+    particle_steps += static_cast<double>(s.steps * s.particles);
+    stages.push_back(stage_json(s));
+  }
+  summary["steps"] = steps;
+  summary["wall_time"] = wall;
+  summary["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.0;
+  summary["stop_reason"] = result.impact ? stop_reason_key(result.impact->reason) : "prepared";
+  summary["final_depth"] = result.impact ? io::Json(result.impact->final_depth) : io::Json(nullptr);
+  summary["bed"] = bed_metrics_json(result.bed);
+  summary["bed"]["floor_z"] = bed.floor_z ? io::Json(*bed.floor_z) : io::Json(nullptr);
+  summary["stages"] = stages;
+  summary["bed_history"] = bed.history;
+  if (result.impact) {
+    const ImpactOutcome& i = *result.impact;
+    summary["impact"] = {
+        {"v0", spec.projectile->v0},     {"contact_speed", i.contact_speed},
+        {"final_speed", i.final_speed},  {"final_depth", i.final_depth},
+        {"max_depth", i.max_depth},      {"stopped_because", stop_reason_text(i.reason)},
+        {"trajectory", "trajectory.csv"}};
+  }
+  io::Json written = io::Json::array();
+  for (const auto& c : result.checkpoints) written.push_back(c.filename().string());
+  summary["checkpoints"] = written;
+  io::write_json(options.out_dir / "summary.json", summary);
+  result.summary = std::move(summary);
+  return result;
+}
+
+BenchResult bench_impact(const ImpactSpec& spec,
+                         const std::optional<std::filesystem::path>& from_checkpoint,
+                         std::uint64_t steps, std::uint64_t warmup, int threads) {
+  use_threads(threads);
+  Progress quiet(Progress::Mode::off);
+  std::vector<StageReport> stages;
+  std::vector<std::filesystem::path> none;
+  PreparedBed bed = prepare_bed(spec, from_checkpoint, {}, quiet, stages, none);
+  if (spec.projectile) launch_projectile(bed.engine, *spec.projectile, bed.region);
+  return bench_engine(bed.engine, steps, warmup);
+}
+
+}  // namespace gdrag::scenario

@@ -1,0 +1,200 @@
+#include "gdrag/scenario/impact_stage.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "gdrag/core/error.hpp"
+#include "gdrag/io/atomic_file.hpp"
+#include "gdrag/scenario/deposition.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Finds the projectile after grain sorting has moved it, checking the last index first.
+class ProjectileHandle {
+ public:
+  ProjectileHandle(const dem::Engine& engine, std::int64_t id)
+      : engine_(engine), id_(id), index_(engine.index_of(id)) {}
+  std::size_t index() {
+    if (engine_.particles().id[index_] != id_) index_ = engine_.index_of(id_);
+    return index_;
+  }
+
+ private:
+  const dem::Engine& engine_;
+  std::int64_t id_;
+  std::size_t index_;
+};
+
+io::TrajectorySample sample_of(const dem::Engine& engine, std::size_t k, double time) {
+  const dem::ParticleStore& p = engine.particles();
+  io::TrajectorySample s;
+  s.time = time;
+  s.position = p.position[k];
+  s.velocity = p.velocity[k];
+  s.acceleration = engine.force_on(k) / p.mass[k];
+  s.force = engine.contact_force_on(k);
+  s.angular_velocity = p.angular_velocity[k];
+  s.orientation = p.orientation[k];
+  return s;
+}
+
+std::uint64_t steps_for(double interval, double dt) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
+
+}  // namespace
+
+std::string stop_reason_text(StopReason reason) {
+  switch (reason) {
+    case StopReason::rest:
+      return "the projectile came to rest";
+    case StopReason::floor:
+      return "the projectile reached d/2 above the floor";
+    case StopReason::time_limit:
+      return "time limit";
+  }
+  return "";
+}
+
+std::string stop_reason_key(StopReason reason) {
+  switch (reason) {
+    case StopReason::rest:
+      return "rest";
+    case StopReason::floor:
+      return "floor";
+    case StopReason::time_limit:
+      return "time_limit";
+  }
+  return "";
+}
+
+std::int64_t launch_projectile(dem::Engine& engine, const ProjectileSpec& projectile,
+                               const BedRegion& region) {
+  const dem::ParticleStore& p = engine.particles();
+  std::int64_t id = 0;
+  for (std::int64_t existing : p.id) id = std::max(id, existing + 1);
+  const Vec3 at = projectile.horizontal_position.value_or(region.axis_point);
+  const double r = projectile.diameter / 2;
+  const double z = clearance_height(p, at.x(), at.y(), r, region.floor_z + r) + projectile.gap;
+  engine.add_particle(Vec3(at.x(), at.y(), z), projectile.v0 * projectile.direction,
+                      projectile.angular_velocity, r, projectile.mass, projectile.material, id);
+  return id;
+}
+
+io::Snapshot snapshot_of(const dem::Engine& engine, std::optional<std::int64_t> projectile_id,
+                         bool with_contacts) {
+  const dem::ParticleStore& p = engine.particles();
+  io::Snapshot s;
+  s.time = engine.time();
+  s.ids = p.id;
+  s.positions = p.position;
+  s.velocities = p.velocity;
+  s.angular_velocities = p.angular_velocity;
+  s.radii = p.radius;
+  s.masses = p.mass;
+  s.kinds.resize(p.size(), io::ParticleKind::grain);
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.id[k] == projectile_id) s.kinds[k] = io::ParticleKind::projectile;
+  s.has_contacts = with_contacts;
+  if (with_contacts)
+    for (const dem::ContactRecord& c : engine.contacts())
+      s.contacts.push_back({c.i, c.j, c.point, c.force});
+  return s;
+}
+
+ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context,
+                               Progress& progress) {
+  const ImpactSpec& spec = context.spec;
+  const ProjectileSpec& projectile = *spec.projectile;
+  ImpactOutcome out;
+  out.stage.stage = "impact";
+  const auto start = Clock::now();
+  const std::int64_t id = launch_projectile(engine, projectile, context.region);
+  ProjectileHandle handle(engine, id);
+  out.stage.particles = engine.particles().size();
+  const double dt = engine.settings().dt;
+  const double t0 = engine.time();
+  const double r = projectile.diameter / 2;
+
+  io::Trajectory& trajectory = out.trajectory;
+  io::TrajectorySample first = sample_of(engine, handle.index(), 0.0);
+  // Forces are evaluated at the first step; at launch the projectile touches nothing.
+  first.force = Vec3::Zero();
+  first.acceleration = engine.settings().gravity;
+  trajectory.samples.push_back(first);
+
+  const std::uint64_t sample_every = steps_for(spec.output.trajectory_interval, dt);
+  const std::uint64_t snapshot_every =
+      spec.output.snapshot_interval > 0 ? steps_for(spec.output.snapshot_interval, dt) : 0;
+  auto write_frame = [&] {
+    const std::string name = fmt::format("snapshots/impact_{:05d}.vtp", out.snapshots.size());
+    io::write_snapshot(context.out_dir / name, snapshot_of(engine, id, spec.output.contacts));
+    out.snapshots.emplace_back(engine.time() - t0, name);
+  };
+  if (snapshot_every > 0) {
+    io::ensure_directory(context.out_dir / "snapshots");
+    write_frame();
+  }
+
+  progress.begin("impact", spec.simulation.duration, engine.particles().size());
+  std::optional<double> rest_since;
+  bool touched = false;
+  std::uint64_t n = 0;
+  while (true) {
+    engine.step();
+    ++n;
+    const std::size_t k = handle.index();
+    const double t = engine.time() - t0;
+    const dem::ParticleStore& p = engine.particles();
+    const double speed = p.velocity[k].norm();
+    if (!touched && engine.contact_force_on(k).squaredNorm() > 0) {
+      touched = true;
+      out.contact_speed = speed;
+    }
+    out.max_depth = std::max(out.max_depth, context.bed.surface_z - (p.position[k].z() - r));
+    rest_since = speed < projectile.rest_speed ? rest_since.value_or(t) : std::optional<double>{};
+    std::optional<StopReason> stop;
+    if (spec.floor_z && p.position[k].z() - r <= *spec.floor_z + projectile.diameter / 2)
+      stop = StopReason::floor;
+    else if (rest_since && t - *rest_since >= projectile.rest_time)
+      stop = StopReason::rest;
+    else if (t >= spec.simulation.duration - 0.5 * dt)
+      stop = StopReason::time_limit;
+    if (n % sample_every == 0 || stop) trajectory.samples.push_back(sample_of(engine, k, t));
+    if ((snapshot_every > 0 && n % snapshot_every == 0) || (stop && snapshot_every > 0))
+      write_frame();
+    progress.update(t, n);
+    if (stop) {
+      out.reason = *stop;
+      out.final_speed = speed;
+      out.final_depth = context.bed.surface_z - (p.position[k].z() - r);
+      break;
+    }
+  }
+  out.stage.steps = n;
+  out.stage.simulated_time = engine.time() - t0;
+  out.stage.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
+  out.stage.ended_by = stop_reason_text(out.reason);
+  progress.end(out.stage.ended_by);
+
+  io::TrajectoryMeta& meta = trajectory.meta;
+  meta.mass = projectile.mass;
+  meta.diameter = projectile.diameter;
+  meta.bulk_density = context.bed.bulk_density;
+  meta.gravity = engine.settings().gravity.norm();
+  meta.surface_z = context.bed.surface_z;
+  meta.floor_z = spec.floor_z;
+  meta.v0 = projectile.v0;
+  meta.extra = {{"source", "gdrag run (DEM)"},
+                {"config_hash", spec.simulation.config_hash},
+                {"packing_fraction", context.bed.packing_fraction},
+                {"stop_reason", stop_reason_key(out.reason)},
+                {"launch_time", t0}};
+  return out;
+}
+
+}  // namespace gdrag::scenario

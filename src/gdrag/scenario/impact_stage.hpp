@@ -1,0 +1,57 @@
+#pragma once
+// The impact: the projectile is added just above the bed and launched, then the run goes on
+// until it rests, reaches d/2 above the floor, or the time limit. Observers record its
+// trajectory (the project's trajectory currency) and VTK snapshots of the whole state.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "gdrag/dem/engine.hpp"
+#include "gdrag/io/snapshot.hpp"
+#include "gdrag/io/trajectory.hpp"
+#include "gdrag/scenario/bed_metrics.hpp"
+#include "gdrag/scenario/gravity_protocol.hpp"
+#include "gdrag/scenario/impact_spec.hpp"
+#include "gdrag/scenario/progress.hpp"
+
+namespace gdrag::scenario {
+
+// Why the impact stage ended.
+enum class StopReason { rest, floor, time_limit };
+std::string stop_reason_text(StopReason reason);
+// Short names for summary.json: "rest", "floor", "time_limit".
+std::string stop_reason_key(StopReason reason);
+
+// Adds the projectile to the prepared bed, `gap` above the highest grain under it, moving with
+// v0 along its direction; returns its id.
+std::int64_t launch_projectile(dem::Engine& engine, const ProjectileSpec& projectile,
+                               const BedRegion& region);
+
+struct ImpactOutcome {
+  StopReason reason = StopReason::time_limit;
+  StageReport stage;
+  io::Trajectory trajectory;
+  double final_depth = 0.0;  // depth of the projectile's lowest point below the surface, m
+  double max_depth = 0.0;
+  double contact_speed = 0.0;  // speed when it first touched a grain, m/s
+  double final_speed = 0.0;
+  std::vector<std::pair<double, std::string>> snapshots;  // (time, file relative to out_dir)
+};
+
+struct ImpactContext {
+  const ImpactSpec& spec;
+  BedRegion region;
+  BedMetrics bed;  // at launch
+  std::filesystem::path out_dir;
+};
+
+// Runs the impact stage on an engine holding the prepared bed; writes snapshots under
+// out_dir/snapshots (when asked) but not the trajectory (the caller writes it).
+ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context,
+                               Progress& progress);
+
+// One snapshot of the engine's state (the particle `projectile_id` marked as the projectile).
+io::Snapshot snapshot_of(const dem::Engine& engine, std::optional<std::int64_t> projectile_id,
+                         bool with_contacts);
+
+}  // namespace gdrag::scenario

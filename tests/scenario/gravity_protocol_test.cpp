@@ -1,0 +1,100 @@
+#include "gdrag/scenario/gravity_protocol.hpp"
+
+#include "gdrag/scenario/checkpoint.hpp"
+
+#include <gtest/gtest.h>
+
+#include "scenario/impact_test_support.hpp"
+#include "support/test_support.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+using test::SmallImpact;
+
+BedRegion whole_region() {
+  return BedRegion{Vec3::Zero(), 0.015, 0.0};
+}
+
+// One EPP grain dropped 20 mm onto the container's floor, from a packing file.
+ImpactSpec single_grain(const test::TempDir& dir) {
+  test::write_text(dir / "grain.csv", "x,y,z,radius\n0,0,0.0217,0.0017\n");
+  std::string toml = test::small_impact_toml({});
+  // The bed comes from the file instead of the deposition; no projectile.
+  const auto bed = toml.find("[bed]");
+  toml = toml.substr(0, bed) + fmt::format(R"([bed]
+from = "{}"
+material = "epp"
+)",
+                                           (dir / "grain.csv").string());
+  return test::impact_spec_from(toml);
+}
+
+TEST(GravityProtocol, AGrainBouncesOnTheFloorWithTheMaterialsRestitution) {
+  test::TempDir dir;
+  const ImpactSpec spec = single_grain(dir);
+  dem::Engine engine = build_bed(spec);
+  double v_in = 0.0, v_out = 0.0;
+  bool touched = false;
+  while (engine.time() < 0.2) {
+    engine.step();
+    const double vz = engine.particles().velocity[0].z();
+    if (engine.contact_count() > 0) {
+      touched = true;
+    } else if (!touched) {
+      v_in = -vz;  // the last free-flight speed before the contact
+    } else {
+      v_out = vz;
+      break;
+    }
+  }
+  ASSERT_TRUE(touched);
+  // The preset's e = 0.4; gravity acts during the 0.1 ms contact and one step (4 µs) of flight
+  // on either side, ~1e-3 of the 64 ms fall, so 1 % (the Chung–Ooi tolerance) holds.
+  EXPECT_NEAR(v_out / v_in, 0.4, 0.004);
+  // Free fall from 20 mm: v = sqrt(2 g h) before the contact began.
+  EXPECT_NEAR(v_in, std::sqrt(2 * 9.81 * 0.02), 0.01 * std::sqrt(2 * 9.81 * 0.02));
+}
+
+TEST(GravityProtocol, ABouncingGrainSettles) {
+  test::TempDir dir;
+  const ImpactSpec spec = single_grain(dir);
+  dem::Engine engine = build_bed(spec);
+  Progress quiet(Progress::Mode::off);
+  const StageReport report = settle_bed(engine, spec.bed, quiet);
+  EXPECT_TRUE(report.details["settled"].get<bool>()) << report.ended_by;
+  EXPECT_NEAR(engine.particles().position[0].z(), 0.0017, 1e-5);  // resting on the floor
+}
+
+TEST(GravityProtocol, ADepositedBedSettlesUnderThePreparationGravity) {
+  const ImpactRunResult& whole = test::shared_bed().result;
+  ASSERT_EQ(whole.stages.front().stage, "settle");
+  EXPECT_TRUE(whole.stages.front().details["settled"].get<bool>()) << whole.stages.front().ended_by;
+  const Checkpoint settled = read_checkpoint(test::shared_bed().path("prepared.gdck"));
+  const BedMetrics bed = measure_bed(settled.engine.particles(), whole_region());
+  EXPECT_EQ(bed.grains, 600u);
+  EXPECT_GT(bed.packing_fraction, 0.5);
+  EXPECT_LT(bed.packing_fraction, 0.64);
+  // A settled bed: several contacts per grain.
+  EXPECT_GT(settled.engine.contact_count(), 2 * bed.grains);
+}
+
+TEST(GravityProtocol, InMicrogravityTheBedRelaxesOutOfContact) {
+  SmallImpact s;
+  s.relax_duration = 0.5;
+  const ImpactSpec spec = test::impact_spec_from(test::small_impact_toml(s));
+  Checkpoint settled = read_checkpoint(test::shared_bed().path("prepared.gdck"));
+  dem::Engine& engine = settled.engine;
+  Progress quiet(Progress::Mode::off);
+  const StageReport relaxed =
+      relax_bed(engine, spec.relaxation, spec.bed, *spec.region, Vec3::Zero(), quiet);
+  EXPECT_NEAR(relaxed.details["expansion"].get<double>(), 0.05, 0.005) << relaxed.ended_by;
+  EXPECT_LT(relaxed.simulated_time, 0.5);
+  // Released at g = 0 the grains fly apart with their stored elastic energy: at 5 % expansion
+  // hardly any still touch (a settled bed has several contacts per grain).
+  EXPECT_LT(engine.contact_count(), 600u / 20);
+  for (const Vec3& v : engine.particles().velocity) ASSERT_EQ(v, Vec3::Zero());  // quenched
+}
+
+}  // namespace
+}  // namespace gdrag::scenario

@@ -1,0 +1,127 @@
+// Config errors name their key; the CLI runs an impact end to end (`gdrag run`, `gdrag bench`).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "gdrag/core/error.hpp"
+
+#include "gdrag/io/json_file.hpp"
+#include "gdrag/scenario/impact_spec.hpp"
+#include "scenario/impact_test_support.hpp"
+#include "support/test_support.hpp"
+
+namespace gdrag::scenario {
+namespace {
+
+using test::SmallImpact;
+using ::testing::HasSubstr;
+
+std::string error_of(const std::string& toml) {
+  try {
+    test::impact_spec_from(toml);
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(ImpactConfig, ReadsPresetsWithOverrides) {
+  const std::string toml =
+      replaced(test::small_impact_toml({}), "name = \"epp\"", "name = \"epp\"\nfriction = 0.3");
+  const ImpactSpec spec = test::impact_spec_from(toml);
+  const dem::Material& epp = spec.simulation.materials.material(0);
+  EXPECT_NEAR(epp.density, 70.0 / 0.6, 1e-12);  // ρ_b / φ
+  EXPECT_EQ(epp.restitution, 0.4);
+  EXPECT_EQ(epp.youngs_modulus, 5e6);
+  EXPECT_EQ(epp.friction, 0.3);
+  ASSERT_EQ(spec.simulation.walls.size(), 2u);  // the container: cylinder and floor
+  EXPECT_EQ(*spec.floor_z, 0.0);
+  EXPECT_EQ(spec.relaxation.expansion, 0.05);
+  EXPECT_TRUE(spec.relaxation.quench);
+}
+
+TEST(ImpactConfig, BadValuesNameTheirKey) {
+  const std::string good = test::small_impact_toml({});
+  EXPECT_THAT(error_of(replaced(good, "preset = \"epp-p9270\"", "preset = \"epp-p9999\"")),
+              HasSubstr("'materials[0].preset': unknown preset 'epp-p9999' (known: epp-p9230"));
+  EXPECT_THAT(error_of(replaced(good, "radius_max = 0.0018", "radius_max = 0.0012")),
+              HasSubstr("'bed.radius_max': must be >= radius_min"));
+  EXPECT_THAT(error_of(replaced(good, "count = 600", "count = 600\nfill_height = 0.02")),
+              HasSubstr("'bed.count': give either count or fill_height"));
+  EXPECT_THAT(error_of(replaced(good, "v0 = 1.5", "v0 = -1")), HasSubstr("'projectile.v0'"));
+  EXPECT_THAT(error_of(replaced(good, "mass = 0.002", "")),
+              HasSubstr("'projectile.mass': missing"));
+  EXPECT_THAT(error_of(replaced(good, "material = \"shell\"", "material = \"steel\"")),
+              HasSubstr("'projectile.material': no material named 'steel'"));
+  EXPECT_THAT(error_of(replaced(good, "height = 0.1", "height = 0.1\nfill_height = 1")),
+              HasSubstr("unknown key 'container.fill_height'"));
+  EXPECT_THAT(error_of(replaced(good, "[relaxation]\nduration = 0", "[relaxation]\nduration = -1")),
+              HasSubstr("'relaxation.duration': must be >= 0"));
+}
+
+TEST(ImpactConfig, UnknownKeysAreNamed) {
+  test::TempDir dir;
+  test::write_text(dir / "typo.toml",
+                   replaced(test::small_impact_toml({}), "count = 600", "count = 600\ncuont = 1"));
+  const auto r = test::run_gdrag(
+      fmt::format("run {} --out {}", (dir / "typo.toml").string(), (dir / "out").string()));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("unknown key 'bed.cuont'"));
+}
+
+TEST(ImpactConfig, GdragRunWritesTheOutputsAndGdragBenchTimesTheImpact) {
+  test::TempDir dir;
+  SmallImpact s;
+  s.duration = 0.004;
+  s.extra = "[output]\nsnapshot_interval = 0.002\ncontacts = true\n";
+  test::write_text(dir / "impact.toml", test::small_impact_toml(s));
+  const auto r = test::run_gdrag(fmt::format("run {} --out {} --threads 2 --from {}",
+                                             (dir / "impact.toml").string(), (dir / "out").string(),
+                                             test::shared_bed().path("prepared.gdck").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("impact: time limit"));
+  EXPECT_THAT(r.output, HasSubstr("penetration"));
+  const std::string csv = test::read_text(dir / "out" / "trajectory.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "time,x,y,z,vx,vy,vz,ax,ay,az,fx,fy,fz,wx,wy,wz,qw,qx,qy,qz");
+  const io::Json meta = io::read_json(dir / "out" / "trajectory.json");
+  for (const char* key :
+       {"mass", "diameter", "bulk_density", "gravity", "surface_z", "floor_z", "v0"})
+    EXPECT_TRUE(meta.contains(key) && meta[key].is_number()) << key;
+  const io::Json summary = io::read_json(dir / "out" / "summary.json");
+  for (const char* key : {"version", "config_hash", "seed", "threads", "steps", "wall_time",
+                          "particle_steps_per_second", "stop_reason", "final_depth"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["stop_reason"], "time_limit");
+  EXPECT_EQ(summary["threads"], 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "impact.pvd"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "snapshots" / "impact_00002_contacts.vtp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "relaxed.gdck"));
+
+  const auto bench = test::run_gdrag(
+      fmt::format("bench {} --steps 50 --warmup 5 --threads 1 --from {}",
+                  (dir / "impact.toml").string(), (dir / "out" / "relaxed.gdck").string()));
+  ASSERT_EQ(bench.exit_code, 0) << bench.output;
+  EXPECT_THAT(bench.output, HasSubstr("601 particles"));  // the bed and the projectile
+  EXPECT_THAT(bench.output, ::testing::MatchesRegex("(.|\n)*particle-steps/s: [0-9.e+]+\n$"));
+}
+
+TEST(ImpactConfig, GdragRunRefusesADamagedCheckpointClearly) {
+  test::TempDir dir;
+  test::write_text(dir / "impact.toml", test::small_impact_toml({}));
+  test::write_text(dir / "bed.gdck", "GDRGCKPT garbage");
+  const auto r =
+      test::run_gdrag(fmt::format("run {} --out {} --from {}", (dir / "impact.toml").string(),
+                                  (dir / "out").string(), (dir / "bed.gdck").string()));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("gdrag: error: "));
+  EXPECT_THAT(r.output, HasSubstr("bed.gdck: checkpoint format version"));
+}
+
+}  // namespace
+}  // namespace gdrag::scenario
