@@ -57,11 +57,14 @@ double mean_height(const dem::ParticleStore& p, double floor_z) {
 }
 
 std::uint64_t steps_per_check(const dem::Engine& engine) {
-  return std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(kCheckInterval / engine.settings().dt)));
+  return steps_for(kCheckInterval, engine.settings().dt);
 }
 
 }  // namespace
+
+std::uint64_t steps_for(double interval, double dt) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
 
 io::Json stage_json(const StageReport& r) {
   io::Json j{{"stage", r.stage},

@@ -17,6 +17,9 @@ namespace gdrag::scenario {
 // long next to a step, so the checks cost nothing).
 inline constexpr double kCheckInterval = 1e-3;
 
+// The whole number of steps (at least one) that lasts `interval` seconds.
+std::uint64_t steps_for(double interval, double dt);
+
 struct StageReport {
   std::string stage;     // "settle", "relax", "impact"
   std::string ended_by;  // why it ended, in words

@@ -42,10 +42,6 @@ io::TrajectorySample sample_of(const dem::Engine& engine, std::size_t k, double 
   return s;
 }
 
-std::uint64_t steps_for(double interval, double dt) {
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
-}
-
 }  // namespace
 
 std::string stop_reason_text(StopReason reason) {
