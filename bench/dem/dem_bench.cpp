@@ -43,7 +43,7 @@ BENCHMARK(BM_HertzMindlinKernel);
 
 // A settling dense bed: grains on a jittered lattice slightly closer than their diameter, in a
 // box of planes, under gravity (about six contacts per grain).
-Engine dense_bed(int per_side, bool simd) {
+Engine dense_bed(int per_side) {
   ParticleStore p;
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> jitter(-0.05e-3, 0.05e-3), radius(1.6e-3, 1.8e-3);
@@ -69,17 +69,15 @@ Engine dense_bed(int per_side, bool simd) {
   settings.dt = 5e-6;
   settings.gravity = Vec3(0, 0, -9.81);
   settings.skin = 0.4e-3;
-  settings.simd = simd;
   Engine engine(std::move(p), walls, MaterialTable({epp()}, std::vector<PairOverride>{}), settings);
-  engine.set_contact_recording(false);
   engine.run(50);
   return engine;
 }
 
-// One whole step (forces dominate); argument 0: threads, argument 1: SIMD kernel on/off.
+// One whole step (forces dominate); argument: threads.
 void BM_EngineStepDenseBed(benchmark::State& state) {
   omp_set_num_threads(static_cast<int>(state.range(0)));
-  Engine engine = dense_bed(30, state.range(1) != 0);
+  Engine engine = dense_bed(30);
   for (auto _ : state) engine.step();
   state.SetItemsProcessed(state.iterations() *
                           static_cast<std::int64_t>(engine.particles().size()));
@@ -96,7 +94,7 @@ BENCHMARK(BM_EngineStepDenseBed)
 // The neighbour-list build (binning, sorting, the full list with history carried over).
 void BM_NeighborListBuild(benchmark::State& state) {
   omp_set_num_threads(static_cast<int>(state.range(0)));
-  Engine engine = dense_bed(30, true);
+  Engine engine = dense_bed(30);
   for (auto _ : state) engine.rebuild_neighbors();
   state.SetItemsProcessed(state.iterations() *
                           static_cast<std::int64_t>(engine.particles().size()));

@@ -39,11 +39,9 @@ inline std::string floor_toml(const std::string& material) {
       material);
 }
 
-inline std::string simulation_toml(double dt, double duration, const Vec3& gravity = Vec3::Zero(),
-                                   const std::string& kernel = "simd") {
-  return fmt::format(
-      "[simulation]\ndt = {}\nduration = {}\nkernel = \"{}\"\n[gravity]\nvector = [{}, {}, {}]\n",
-      dt, duration, kernel, gravity.x(), gravity.y(), gravity.z());
+inline std::string simulation_toml(double dt, double duration, const Vec3& gravity = Vec3::Zero()) {
+  return fmt::format("[simulation]\ndt = {}\nduration = {}\n[gravity]\nvector = [{}, {}, {}]\n", dt,
+                     duration, gravity.x(), gravity.y(), gravity.z());
 }
 
 inline dem::Engine engine_from_toml(const std::string& text) {

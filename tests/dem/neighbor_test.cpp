@@ -9,9 +9,8 @@ namespace gdrag {
 namespace {
 
 // A projectile 10× a grain ploughing through a loose packing of grains in a cylinder.
-std::string projectile_in_grains(double skin, double large_skin,
-                                 const std::string& kernel = "scalar") {
-  std::string text = test::simulation_toml(2e-6, 1.0, Vec3(0, 0, -9.81), kernel) +
+std::string projectile_in_grains(double skin, double large_skin) {
+  std::string text = test::simulation_toml(2e-6, 1.0, Vec3(0, 0, -9.81)) +
                      test::material_toml({"grain", 5e6, 0.3, 117, 0.4, 0.5}) +
                      test::material_toml({"shell", 5e6, 0.3, 900, 0.4, 0.5});
   text +=
@@ -34,10 +33,9 @@ std::string projectile_in_grains(double skin, double large_skin,
   return text;
 }
 
-// With sorting off and the scalar kernel (which sums each grain's contacts in partner order), the
-// result does not depend on how many non-touching pairs a list holds, so a run whose lists hold
-// every pair within 5 mm (a reference that cannot miss a contact within a rebuild interval) and a
-// run with a thin skin must agree bit for bit.
+// With sorting off, the pair order does not depend on the skin, so a run whose lists hold every
+// pair within 5 mm (a reference that cannot miss a contact within a rebuild interval) and a run
+// with a thin skin must agree bit for bit.
 TEST(NeighborSearch, ThinSkinMissesNoContact) {
   dem::Engine reference = test::engine_from_toml(projectile_in_grains(5e-3, 8e-3));
   dem::Engine thin = test::engine_from_toml(projectile_in_grains(5e-5, 2e-4));
@@ -57,25 +55,9 @@ TEST(NeighborSearch, ThinSkinMissesNoContact) {
   }
 }
 
-// The vectorised kernel evaluates the same law: it agrees with the scalar one to round-off.
-TEST(GrainKernel, SimdAgreesWithScalar) {
-  dem::Engine scalar = test::engine_from_toml(projectile_in_grains(2e-4, 4e-4, "scalar"));
-  dem::Engine simd = test::engine_from_toml(projectile_in_grains(2e-4, 4e-4, "simd"));
-  scalar.run(3000);
-  simd.run(3000);
-  EXPECT_GT(simd.contact_count(), 100u);
-  for (std::size_t k = 0; k < scalar.particles().size(); ++k) {
-    ASSERT_EQ(scalar.particles().id[k], simd.particles().id[k]);
-    // Summation order and fused multiply-adds differ; chaotic growth over 3000 steps stays far
-    // below a nanometre (grain radius 1.7 mm).
-    EXPECT_LT((scalar.particles().position[k] - simd.particles().position[k]).norm(), 1e-9) << k;
-    EXPECT_LT((scalar.particles().velocity[k] - simd.particles().velocity[k]).norm(), 1e-6) << k;
-  }
-}
-
 // Sorting grains by cell changes only the summation order: the same physics to round-off.
 TEST(NeighborSearch, SortingKeepsThePhysics) {
-  std::string sorted_config = projectile_in_grains(2e-4, 4e-4, "simd");
+  std::string sorted_config = projectile_in_grains(2e-4, 4e-4);
   const std::string unsorted_config = sorted_config;
   sorted_config.replace(sorted_config.find("sort = false"), 12, "sort = true ");
   dem::Engine sorted = test::engine_from_toml(sorted_config);

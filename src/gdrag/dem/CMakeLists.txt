@@ -1,3 +1,3 @@
 gdrag_add_part(dem
-  SOURCES material.cpp particles.cpp engine.cpp engine_grain_simd.cpp engine_state.cpp
+  SOURCES material.cpp particles.cpp engine.cpp engine_state.cpp
   DEPENDS gdrag_core)

@@ -4,18 +4,15 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <stdexcept>
 
 #include "gdrag/core/error.hpp"
-#include "gdrag/dem/engine_detail.hpp"
 
 namespace gdrag::dem {
 namespace {
 
-using detail::kPairPadding;
-using detail::kParallelMinimum;
-
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+// Below this many items a loop runs on one thread: a parallel region costs more than it saves.
+constexpr std::int64_t kParallelMinimum = 2048;
 
 // Index of `partner` in the sorted range [first, last) of `partners`, or kNone.
 std::uint32_t find_sorted(const std::vector<std::uint32_t>& partners, std::uint32_t first,
@@ -25,6 +22,11 @@ std::uint32_t find_sorted(const std::vector<std::uint32_t>& partners, std::uint3
   const auto it = std::lower_bound(begin, end, partner);
   if (it == end || *it != partner) return kNone;
   return static_cast<std::uint32_t>(it - partners.begin());
+}
+
+// The same contact seen from the other particle: every displacement changes sign.
+ContactHistory reversed(const ContactHistory& h) {
+  return {-h.shear, -h.rolling};
 }
 
 }  // namespace
@@ -63,6 +65,7 @@ Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable m
   }
   wall_lists_.resize(walls_.size());
   pairs_.row_start.assign(small_count_ + 1, 0);
+  pairs_.reverse_start.assign(small_count_ + 1, 0);
 }
 
 std::size_t Engine::index_of(std::int64_t id) const {
@@ -238,7 +241,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   const double skin = settings_.skin;
   const double inv = 1.0 / cell_size_;
   pairs_.row_start.assign(small + 1, 0);
-  // Visits the candidates of grain i (every j ≠ i in the 27 cells around it).
+  // Visits the candidates of grain i (j > i in the 27 cells around it) in increasing j.
   auto for_each_neighbor = [&](std::int64_t i, auto&& visit) {
     const Vec3 u = (p_.position[i] - grid_origin_) * inv;
     const std::int64_t cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
@@ -253,7 +256,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
           const std::int64_t c = x + nx_ * (y + ny_ * z);
           for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
             const std::uint32_t j = grid_order_[m];
-            if (j == i) continue;
+            if (j <= i) continue;
             const double reach = ri + p_.radius[j] + skin;
             if ((xi - p_.position[j]).squaredNorm() < reach * reach) visit(j);
           }
@@ -267,18 +270,12 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   }
   for (std::int64_t i = 0; i < small; ++i) pairs_.row_start[i + 1] += pairs_.row_start[i];
   const std::size_t total = pairs_.row_start[small];
-  const std::size_t padded = total + kPairPadding;
-  pairs_.partner.assign(padded, 0);
-  pairs_.shear_x.assign(padded, 0.0);
-  pairs_.shear_y.assign(padded, 0.0);
-  pairs_.shear_z.assign(padded, 0.0);
-  if (settings_.rolling == RollingModel::epsd) pairs_.rolling.assign(padded, Vec3::Zero());
-  pairs_.force_x.assign(padded, 0.0);
-  pairs_.force_y.assign(padded, 0.0);
-  pairs_.force_z.assign(padded, 0.0);
-  pairs_.overlap.assign(padded, 0.0);
-  pairs_.recorded = false;
-  const bool has_old = old.row_start.size() > 1;
+  pairs_.partner.resize(total);
+  pairs_.history.assign(total, ContactHistory{});
+  pairs_.force.assign(total, Vec3::Zero());
+  pairs_.partner_torque.assign(total, Vec3::Zero());
+  pairs_.overlap.assign(total, 0.0);
+  const bool has_old = !old.partner.empty();
 #pragma omp parallel for schedule(dynamic, 512) if (small > kParallelMinimum)
   for (std::int64_t i = 0; i < small; ++i) {
     std::uint32_t k = pairs_.row_start[i];
@@ -287,32 +284,26 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
     const auto last = pairs_.partner.begin() + pairs_.row_start[i + 1];
     if (!std::is_sorted(first, last)) std::sort(first, last);
     if (!has_old) continue;
-    // Carry each contact's springs over from the old row of the same grain.
-    const std::uint32_t a = old_of_new[i];
+    // Carry the contact history over: the pair was stored under the lower old index.
     for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
-      const std::uint32_t found = find_sorted(old.partner, old.row_start[a], old.row_start[a + 1],
-                                              old_of_new[pairs_.partner[q]]);
+      const std::uint32_t a = old_of_new[i];
+      const std::uint32_t b = old_of_new[pairs_.partner[q]];
+      const std::uint32_t owner = std::min(a, b);
+      const std::uint32_t other = std::max(a, b);
+      if (owner >= old.row_start.size() - 1) continue;
+      const std::uint32_t found =
+          find_sorted(old.partner, old.row_start[owner], old.row_start[owner + 1], other);
       if (found == kNone) continue;
-      pairs_.shear_x[q] = old.shear_x[found];
-      pairs_.shear_y[q] = old.shear_y[found];
-      pairs_.shear_z[q] = old.shear_z[found];
-      if (!pairs_.rolling.empty()) pairs_.rolling[q] = old.rolling[found];
+      pairs_.history[q] = a < b ? old.history[found] : reversed(old.history[found]);
     }
   }
-}
-
-ContactHistory Engine::grain_history(std::size_t k) const {
-  ContactHistory h;
-  h.shear = Vec3(pairs_.shear_x[k], pairs_.shear_y[k], pairs_.shear_z[k]);
-  if (!pairs_.rolling.empty()) h.rolling = pairs_.rolling[k];
-  return h;
-}
-
-void Engine::set_grain_history(std::size_t k, const ContactHistory& h) {
-  pairs_.shear_x[k] = h.shear.x();
-  pairs_.shear_y[k] = h.shear.y();
-  pairs_.shear_z[k] = h.shear.z();
-  if (!pairs_.rolling.empty()) pairs_.rolling[k] = h.rolling;
+  // Reverse index: for each grain, the pairs in which it is the partner, in pair order.
+  pairs_.reverse_start.assign(small + 1, 0);
+  for (std::uint32_t j : pairs_.partner) ++pairs_.reverse_start[j + 1];
+  for (std::int64_t i = 0; i < small; ++i) pairs_.reverse_start[i + 1] += pairs_.reverse_start[i];
+  pairs_.reverse_pair.resize(total);
+  std::vector<std::uint32_t> fill(pairs_.reverse_start.begin(), pairs_.reverse_start.end() - 1);
+  for (std::uint32_t k = 0; k < total; ++k) pairs_.reverse_pair[fill[pairs_.partner[k]]++] = k;
 }
 
 void Engine::build_wall_lists(const std::vector<std::uint32_t>& old_of_new) {
@@ -443,30 +434,22 @@ void Engine::compute_forces(bool advance_springs) {
   const bool a = advance_springs;
   switch (settings_.rolling) {
     case RollingModel::none:
-      if (settings_.simd) {
-        const bool one_material = materials_.size() == 1;
-        if (one_material && record_contacts_) grain_pair_forces_simd<true, true>(a);
-        if (one_material && !record_contacts_) grain_pair_forces_simd<true, false>(a);
-        if (!one_material && record_contacts_) grain_pair_forces_simd<false, true>(a);
-        if (!one_material && !record_contacts_) grain_pair_forces_simd<false, false>(a);
-      } else {
-        grain_pair_forces<RollingModel::none>(a);
-      }
-      add_gravity_to_grains();
+      grain_pair_forces<RollingModel::none>(a);
+      gather_partner_forces();
       wall_forces<RollingModel::none>(a);
       large_forces<RollingModel::none>(a);
       large_extra_forces<RollingModel::none>(a);
       break;
     case RollingModel::cdt:
       grain_pair_forces<RollingModel::cdt>(a);
-      add_gravity_to_grains();
+      gather_partner_forces();
       wall_forces<RollingModel::cdt>(a);
       large_forces<RollingModel::cdt>(a);
       large_extra_forces<RollingModel::cdt>(a);
       break;
     case RollingModel::epsd:
       grain_pair_forces<RollingModel::epsd>(a);
-      add_gravity_to_grains();
+      gather_partner_forces();
       wall_forces<RollingModel::epsd>(a);
       large_forces<RollingModel::epsd>(a);
       large_extra_forces<RollingModel::epsd>(a);
@@ -474,13 +457,13 @@ void Engine::compute_forces(bool advance_springs) {
   }
 }
 
-// The scalar grain kernel (all rolling models): each grain sums its own row.
+// Each grain's own row: its forces are summed in registers, the partners' shares are stored per
+// pair for gather_partner_forces().
 template <RollingModel kRolling>
 void Engine::grain_pair_forces(bool advance_springs) {
   const std::int64_t small = small_count_;
   const double dt = settings_.dt;
   PairList& pl = pairs_;
-  const bool record = record_contacts_;
 #pragma omp parallel for schedule(static, 256) if (small > kParallelMinimum)
   for (std::int64_t i = 0; i < small; ++i) {
     Vec3 f = Vec3::Zero();
@@ -494,37 +477,44 @@ void Engine::grain_pair_forces(bool advance_springs) {
       const double reach = ri + p_.radius[j];
       const double dist2 = d.squaredNorm();
       if (dist2 >= reach * reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
-        set_grain_history(k, ContactHistory{});
-        if (record) pl.overlap[k] = 0;
+        pl.history[k] = ContactHistory{};
+        pl.force[k].setZero();
+        pl.partner_torque[k].setZero();
+        pl.overlap[k] = 0;
         continue;
       }
       const double dist = std::sqrt(dist2);
       const ContactGeometry g =
           pair_geometry(static_cast<std::uint32_t>(i), j, d / dist, reach - dist);
-      ContactHistory h = grain_history(k);
-      const ContactForce c =
-          hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt, h, advance_springs);
-      set_grain_history(k, h);
+      const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
+                                                     pl.history[k], advance_springs);
       f += c.force;
       t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-      if (record) {
-        pl.force_x[k] = c.force.x();
-        pl.force_y[k] = c.force.y();
-        pl.force_z[k] = c.force.z();
-        pl.overlap[k] = g.overlap;
-      }
+      pl.force[k] = c.force;
+      pl.partner_torque[k] = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+      pl.overlap[k] = g.overlap;
     }
     p_.force[i] = f;
     p_.torque[i] = t;
   }
-  pl.recorded = record;
 }
 
-void Engine::add_gravity_to_grains() {
+void Engine::gather_partner_forces() {
   const std::int64_t small = small_count_;
   const Vec3 gravity = settings_.gravity;
-#pragma omp parallel for schedule(static) if (small > kParallelMinimum)
-  for (std::int64_t j = 0; j < small; ++j) p_.force[j] += p_.mass[j] * gravity;
+  const PairList& pl = pairs_;
+#pragma omp parallel for schedule(static, 256) if (small > kParallelMinimum)
+  for (std::int64_t j = 0; j < small; ++j) {
+    Vec3 f = p_.force[j];
+    Vec3 t = p_.torque[j];
+    for (std::uint32_t m = pl.reverse_start[j]; m < pl.reverse_start[j + 1]; ++m) {
+      const std::uint32_t k = pl.reverse_pair[m];
+      f -= pl.force[k];
+      t += pl.partner_torque[k];
+    }
+    p_.force[j] = f + p_.mass[j] * gravity;
+    p_.torque[j] = t;
+  }
   for (std::size_t k = small_count_; k < p_.size(); ++k) {
     p_.force[k] = p_.mass[k] * gravity;
     p_.torque[k].setZero();
@@ -666,15 +656,10 @@ std::vector<ContactRecord> Engine::contacts() const {
     r.normal_force = force.dot(n);
     out.push_back(r);
   };
-  if (!pairs_.recorded && small_count_ > 0)
-    throw std::logic_error("Engine::contacts() needs contact recording on during the last step");
-  // Each contact once, from the side of the lower index.
   for (std::uint32_t i = 0; i < small_count_; ++i)
     for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k)
-      if (pairs_.partner[k] > i && pairs_.overlap[k] > 0)
-        pair_record(i, pairs_.partner[k],
-                    Vec3(pairs_.force_x[k], pairs_.force_y[k], pairs_.force_z[k]),
-                    pairs_.overlap[k]);
+      if (pairs_.overlap[k] > 0)
+        pair_record(i, pairs_.partner[k], pairs_.force[k], pairs_.overlap[k]);
   for (const LargeList& list : large_lists_)
     for (std::size_t e = 0; e < list.partner.size(); ++e)
       if (list.overlap[e] > 0)
@@ -721,13 +706,7 @@ std::vector<ContactRecord> Engine::contacts() const {
 
 std::size_t Engine::contact_count() const {
   std::size_t count = large_extra_history_.size();
-  for (std::uint32_t i = 0; i < small_count_; ++i)
-    for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k) {
-      const std::uint32_t j = pairs_.partner[k];
-      if (j < i) continue;
-      const double reach = p_.radius[i] + p_.radius[j];
-      count += (p_.position[i] - p_.position[j]).squaredNorm() < reach * reach;
-    }
+  for (double d : pairs_.overlap) count += d > 0;
   for (const LargeList& list : large_lists_)
     for (double d : list.overlap) count += d > 0;
   for (const WallList& list : wall_lists_)
@@ -752,12 +731,11 @@ EnergyReport Engine::energy() const {
   for (std::uint32_t i = 0; i < small_count_; ++i)
     for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k) {
       const std::uint32_t j = pairs_.partner[k];
-      if (j < i) continue;  // each contact once
       const double overlap = p_.radius[i] + p_.radius[j] - (p_.position[i] - p_.position[j]).norm();
       if (overlap <= 0) continue;
       const double r_eff = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
-      e.elastic +=
-          spring(materials_.pair(p_.material[i], p_.material[j]), r_eff, overlap, grain_history(k));
+      e.elastic += spring(materials_.pair(p_.material[i], p_.material[j]), r_eff, overlap,
+                          pairs_.history[k]);
     }
   for (const LargeList& list : large_lists_)
     for (std::size_t q = 0; q < list.partner.size(); ++q) {

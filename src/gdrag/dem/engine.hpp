@@ -30,7 +30,6 @@ struct EngineSettings {
   double skin = 0.0;         // Verlet skin of the grain list; 0: a tenth of the smallest diameter
   double large_skin = 0.0;   // skin of a large particle's list; 0: its radius / 4
   double large_ratio = 3.0;  // radius above large_ratio × the smallest radius: kept out of the grid
-  bool simd = true;          // the vectorised grain kernel (no rolling resistance); false: scalar
   RollingModel rolling = RollingModel::none;
   bool sort_particles = true;  // reorder grains by cell at each rebuild (memory locality)
 };
@@ -95,9 +94,6 @@ class Engine {
   const NeighborStats& neighbor_stats() const { return stats_; }
   // Force on a particle from the last force evaluation: all of it, or its contacts' share only.
   Vec3 force_on(std::size_t index) const { return p_.force[index]; }
-  // Whether force evaluations keep each grain contact's force for contacts() (default on; off is
-  // faster: runs switch it on only before the steps they write contacts for).
-  void set_contact_recording(bool on) { record_contacts_ = on; }
   Vec3 contact_force_on(std::size_t index) const {
     return p_.force[index] - p_.mass[index] * settings_.gravity;
   }
@@ -109,17 +105,12 @@ class Engine {
   static Engine load(std::istream& in);
 
  private:
-  // Full list in compressed rows: row i holds every grain j ≠ i within reach, so each contact is
-  // evaluated from both sides and every grain sums its own forces (no scatter, no atomics, the
-  // same bits on any number of threads). Both sides compute negated quantities, so Newton's third
-  // law holds to round-off. Per-pair arrays carry detail::kPairPadding spare entries so that
-  // SIMD loads past a row's end stay inside the allocation.
-  struct PairList {
+  struct PairList {  // half list in compressed rows: pairs (i, partner[k]) for k in row i
     std::vector<std::uint32_t> row_start, partner;
-    std::vector<double> shear_x, shear_y, shear_z;  // tangential spring ξ of i against j
-    std::vector<Vec3> rolling;                      // EPSD rolling springs (empty otherwise)
-    std::vector<double> force_x, force_y, force_z, overlap;  // filled when recording contacts
-    bool recorded = false;  // whether the last evaluation filled them
+    std::vector<ContactHistory> history;
+    std::vector<Vec3> force, partner_torque;  // per pair, from the last evaluation
+    std::vector<double> overlap;
+    std::vector<std::uint32_t> reverse_start, reverse_pair;  // pairs where a particle is partner
   };
   struct LargeList {  // one large particle's nearby grains
     std::uint32_t owner = 0;
@@ -152,11 +143,7 @@ class Engine {
   void compute_forces(bool advance_springs = true);
   template <RollingModel kRolling>
   void grain_pair_forces(bool advance_springs);
-  template <bool kOneMaterial, bool kRecord>
-  void grain_pair_forces_simd(bool advance_springs);
-  void add_gravity_to_grains();
-  ContactHistory grain_history(std::size_t k) const;
-  void set_grain_history(std::size_t k, const ContactHistory& h);
+  void gather_partner_forces();
   template <RollingModel kRolling>
   void wall_forces(bool advance_springs);
   template <RollingModel kRolling>
@@ -175,7 +162,6 @@ class Engine {
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   bool initialized_ = false;
-  bool record_contacts_ = true;
 
   std::uint32_t small_count_ = 0;  // grains are [0, small_count_), large particles after
   double smallest_radius_ = 0.0;

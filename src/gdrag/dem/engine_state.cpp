@@ -1,12 +1,10 @@
 // Engine::save and Engine::load: the engine's whole state in a versioned binary layout.
-#include <algorithm>
 #include <cstring>
 #include <istream>
 #include <ostream>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/dem/engine.hpp"
-#include "gdrag/dem/engine_detail.hpp"
 
 namespace gdrag::dem {
 namespace {
@@ -127,16 +125,12 @@ void Engine::save(std::ostream& out) const {
   w.vector(grid_order_);
   w.vector(pairs_.row_start);
   w.vector(pairs_.partner);
-  w.vector(pairs_.shear_x);
-  w.vector(pairs_.shear_y);
-  w.vector(pairs_.shear_z);
-  w.vector(pairs_.rolling);
-  w.vector(pairs_.force_x);
-  w.vector(pairs_.force_y);
-  w.vector(pairs_.force_z);
+  w.vector(pairs_.history);
+  w.vector(pairs_.force);
+  w.vector(pairs_.partner_torque);
   w.vector(pairs_.overlap);
-  w.value(pairs_.recorded);
-  w.value(record_contacts_);
+  w.vector(pairs_.reverse_start);
+  w.vector(pairs_.reverse_pair);
   w.value<std::uint64_t>(large_lists_.size());
   for (const LargeList& l : large_lists_) {
     w.value(l.owner);
@@ -238,28 +232,22 @@ Engine Engine::load(std::istream& in) {
   PairList& pl = e.pairs_;
   pl.row_start = r.vector<std::uint32_t>();
   pl.partner = r.vector<std::uint32_t>();
-  pl.shear_x = r.vector<double>();
-  pl.shear_y = r.vector<double>();
-  pl.shear_z = r.vector<double>();
-  pl.rolling = r.vector<Vec3>();
-  pl.force_x = r.vector<double>();
-  pl.force_y = r.vector<double>();
-  pl.force_z = r.vector<double>();
+  pl.history = r.vector<ContactHistory>();
+  pl.force = r.vector<Vec3>();
+  pl.partner_torque = r.vector<Vec3>();
   pl.overlap = r.vector<double>();
-  pl.recorded = r.value<bool>();
-  e.record_contacts_ = r.value<bool>();
-  const std::size_t padded = pl.partner.size();
-  require(pl.row_start.size() == e.small_count_ + 1 && padded >= detail::kPairPadding &&
-              pl.row_start.back() + detail::kPairPadding == padded && pl.shear_x.size() == padded &&
-              pl.shear_y.size() == padded && pl.shear_z.size() == padded &&
-              (pl.rolling.empty() || pl.rolling.size() == padded) && pl.force_x.size() == padded &&
-              pl.force_y.size() == padded && pl.force_z.size() == padded &&
-              pl.overlap.size() == padded,
+  pl.reverse_start = r.vector<std::uint32_t>();
+  pl.reverse_pair = r.vector<std::uint32_t>();
+  const std::size_t total = pl.partner.size();
+  require(pl.row_start.size() == e.small_count_ + 1 && pl.row_start.back() == total &&
+              pl.reverse_start.size() == e.small_count_ + 1 && pl.reverse_pair.size() == total &&
+              pl.history.size() == total && pl.force.size() == total &&
+              pl.partner_torque.size() == total && pl.overlap.size() == total,
           "pair list");
   for (std::size_t i = 0; i < e.small_count_; ++i)
     require(pl.row_start[i] <= pl.row_start[i + 1], "pair rows");
-  for (std::uint32_t j : pl.partner)
-    require(j < std::max<std::uint32_t>(e.small_count_, 1), "pair partners");
+  for (std::uint32_t j : pl.partner) require(j < e.small_count_, "pair partners");
+  for (std::uint32_t k : pl.reverse_pair) require(k < total, "reverse pairs");
   const auto large_count = r.value<std::uint64_t>();
   require(large_count == n - e.small_count_, "large particles");
   for (std::uint64_t q = 0; q < large_count; ++q) {

@@ -237,11 +237,6 @@ SimulationSpec read_engine_setup(const io::ConfigDocument& document,
   if (seed < 0) simulation.fail_at("seed", "must be >= 0");
   spec.seed = static_cast<std::uint64_t>(seed);
   spec.engine.rolling = read_rolling_model(simulation);
-  const std::string kernel = simulation.string_or("kernel", "simd");
-  if (kernel != "simd" && kernel != "scalar")
-    simulation.fail_at("kernel",
-                       fmt::format("expected \"simd\" or \"scalar\", got \"{}\"", kernel));
-  spec.engine.simd = kernel == "simd";
   const bool any_rolling =
       std::any_of(materials.begin(), materials.end(),
                   [](const dem::Material& m) { return m.rolling_friction > 0; });
