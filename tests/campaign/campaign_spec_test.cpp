@@ -58,7 +58,7 @@ TEST(CampaignPlan, OneBedPerGravityAndOneRunPerPoint) {
   ASSERT_EQ(plan.beds.size(), 4u);
   ASSERT_EQ(plan.runs.size(), 12u);
   EXPECT_EQ(plan.beds[1].name, "P9230_g1");
-  EXPECT_EQ(plan.beds[1].checkpoint, spec.out_dir / "beds" / "P9230_g1" / "checkpoint.gdrag");
+  EXPECT_EQ(plan.beds[1].checkpoint, spec.out_dir / "beds" / "P9230_g1" / "relaxed.gdck");
   const RunJob& run = plan.runs[5];  // P9230, g̃ = 1, v0 = 1.6
   EXPECT_EQ(run.label, "P9230_g1_v1.60");
   EXPECT_EQ(run.dir, spec.out_dir / "runs" / "P9230_g1_v1.60");

@@ -28,7 +28,7 @@ mkdir -p "$out"
 printf '%s\n' "$@" > "$out/arguments.txt"
 echo "working on $1"
 case "$1" in
-  prepare) echo "checkpoint" > "$out/checkpoint.gdrag" ;;
+  prepare) echo "checkpoint" > "$out/relaxed.gdck" ;;
   run) echo "time,x,y,z" > "$out/trajectory.csv"; echo '{"steps": 1}' > "$out/summary.json" ;;
   *) echo "gdrag: error: unknown command $1" >&2; exit 3 ;;
 esac

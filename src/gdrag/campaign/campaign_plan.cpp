@@ -65,7 +65,7 @@ CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
       bed.bed = variant.name;
       bed.gravity = gravity;
       bed.dir = spec.out_dir / "beds" / bed.name;
-      bed.checkpoint = bed.dir / "checkpoint.gdrag";
+      bed.checkpoint = bed.dir / "relaxed.gdck";
       std::vector<std::string> sets = assignments(spec.common_overrides);
       for (const std::string& s : assignments(variant.overrides)) sets.push_back(s);
       sets.push_back(spec.gravity_key + "=" + toml_float(gravity));

@@ -3,7 +3,7 @@
 // impact's gravity, so each gravity needs its own — and one run per (bed, gravity, v0), each
 // with its folder and the `gdrag` arguments that do it. The folder layout:
 //
-//   OUT/beds/NAME_gG/            checkpoint.gdrag, bed.json (its settings), prepare.log
+//   OUT/beds/NAME_gG/            relaxed.gdck, bed.json (its settings), prepare.log
 //   OUT/runs/NAME_gG_vV/         trajectory.csv/.json, summary.json, run.json (labels), run.log
 //   OUT/summary/                 the cross-run table and figures
 //

@@ -11,7 +11,7 @@ foreach(part core io dem scenario analysis campaign cg imu vision)
   endif()
 endforeach()
 
-add_library(gdrag_cli STATIC ${command_sources} cli_support.cpp)
+add_library(gdrag_cli STATIC ${command_sources} cli_support.cpp impact_report.cpp)
 target_include_directories(gdrag_cli PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(gdrag_cli PUBLIC ${part_libraries} CLI11::CLI11)
 
