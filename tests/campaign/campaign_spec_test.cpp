@@ -70,8 +70,8 @@ TEST(CampaignPlan, OneBedPerGravityAndOneRunPerPoint) {
               ElementsAre("run", spec.base_config.string(), "--out", run.dir.string(), "--from",
                           plan.beds[1].checkpoint.string(), "--threads", "3", "--set",
                           "output.trajectory_rate=2000", "--set", "bed.count=4000", "--set",
-                          "materials[0].preset=\"epp-p9230\"", "--set", "gravity.vector=[0.0, 0.0, -9.81]",
-                          "--set", "projectile.v0=1.6"));
+                          "materials[0].preset=\"epp-p9230\"", "--set",
+                          "gravity.vector=[0.0, 0.0, -9.81]", "--set", "projectile.v0=1.6"));
   // The bed relaxes at the impact's gravity: its preparation gets it too, but no v0.
   EXPECT_THAT(plan.beds[0].arguments,
               ElementsAre("prepare", spec.base_config.string(), "--out", plan.beds[0].dir.string(),
@@ -90,7 +90,8 @@ TEST(CampaignPlan, GravityInMetresPerSecondSquaredAndOtherKeys) {
   EXPECT_EQ(plan.runs[0].label, "P9230_g0.165_v0.80");
   EXPECT_NEAR(plan.runs[0].g_tilde, 1.62 / 9.81, 1e-15);
   EXPECT_EQ(plan.runs[0].arguments.back(), "launch.speed=0.8");
-  EXPECT_EQ(plan.runs[0].arguments[plan.runs[0].arguments.size() - 3], "gravity.impact=[0.0, 0.0, -1.62]");
+  EXPECT_EQ(plan.runs[0].arguments[plan.runs[0].arguments.size() - 3],
+            "gravity.impact=[0.0, 0.0, -1.62]");
 }
 
 TEST(CampaignPlan, CommandLinesAreShellQuoted) {

@@ -69,7 +69,8 @@ CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
       std::vector<std::string> sets = assignments(spec.common_overrides);
       for (const std::string& s : assignments(variant.overrides)) sets.push_back(s);
       // The impact config takes gravity as a vector pointing down.
-      sets.push_back(fmt::format("{}=[0.0, 0.0, {}]", spec.gravity_key, toml_float(gravity > 0 ? -gravity : 0.0)));
+      sets.push_back(fmt::format("{}=[0.0, 0.0, {}]", spec.gravity_key,
+                                 toml_float(gravity > 0 ? -gravity : 0.0)));
       bed.arguments = {"prepare", config, "--out", bed.dir.string(), "--threads", threads_text};
       append_sets(bed.arguments, sets);
       bed.settings = {

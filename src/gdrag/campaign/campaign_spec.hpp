@@ -25,7 +25,7 @@ struct CampaignSpec {
   std::vector<double> gravity;  // m/s², magnitude
   double earth_gravity = 9.81;  // m/s² per g̃
   std::string v0_key = "projectile.v0";
-  std::string gravity_key = "gravity.vector";  // receives [0, 0, −g]
+  std::string gravity_key = "gravity.vector";        // receives [0, 0, −g]
   std::vector<io::ConfigOverride> common_overrides;  // [set]: every preparation and run
   std::vector<BedVariant> beds;
   int jobs = 1;
