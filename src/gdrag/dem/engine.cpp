@@ -431,30 +431,24 @@ inline ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal
 }
 
 void Engine::compute_forces(bool advance_springs) {
-  const bool a = advance_springs;
   switch (settings_.rolling) {
     case RollingModel::none:
-      grain_pair_forces<RollingModel::none>(a);
-      gather_partner_forces();
-      wall_forces<RollingModel::none>(a);
-      large_forces<RollingModel::none>(a);
-      large_extra_forces<RollingModel::none>(a);
-      break;
+      return compute_forces_with<RollingModel::none>(advance_springs);
     case RollingModel::cdt:
-      grain_pair_forces<RollingModel::cdt>(a);
-      gather_partner_forces();
-      wall_forces<RollingModel::cdt>(a);
-      large_forces<RollingModel::cdt>(a);
-      large_extra_forces<RollingModel::cdt>(a);
-      break;
+      return compute_forces_with<RollingModel::cdt>(advance_springs);
     case RollingModel::epsd:
-      grain_pair_forces<RollingModel::epsd>(a);
-      gather_partner_forces();
-      wall_forces<RollingModel::epsd>(a);
-      large_forces<RollingModel::epsd>(a);
-      large_extra_forces<RollingModel::epsd>(a);
-      break;
+      return compute_forces_with<RollingModel::epsd>(advance_springs);
   }
+}
+
+// The force passes in order: grain pairs, their partners' shares, walls, large particles.
+template <RollingModel kRolling>
+void Engine::compute_forces_with(bool advance_springs) {
+  grain_pair_forces<kRolling>(advance_springs);
+  gather_partner_forces();
+  wall_forces<kRolling>(advance_springs);
+  large_forces<kRolling>(advance_springs);
+  large_extra_forces<kRolling>(advance_springs);
 }
 
 // Each grain's own row: its forces are summed in registers, the partners' shares are stored per

@@ -142,6 +142,8 @@ class Engine {
   double large_skin_of(std::uint32_t owner) const;
   void compute_forces(bool advance_springs = true);
   template <RollingModel kRolling>
+  void compute_forces_with(bool advance_springs);
+  template <RollingModel kRolling>
   void grain_pair_forces(bool advance_springs);
   void gather_partner_forces();
   template <RollingModel kRolling>
