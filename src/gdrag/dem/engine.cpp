@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include <omp.h>
+
 #include "gdrag/core/error.hpp"
 
 namespace gdrag::dem {
@@ -136,20 +138,25 @@ void Engine::step() {
 void Engine::kick_and_drift() {
   const double dt = settings_.dt;
   const double half = 0.5 * dt;
-  const std::int64_t n = static_cast<std::int64_t>(p_.size());
-  const std::int64_t small = small_count_;
-  double drift2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : drift2) if (n > kParallelMinimum)
-  for (std::int64_t k = 0; k < n; ++k) {
+  auto advance = [&](std::size_t k) {
     p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
     p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
     p_.position[k] += dt * p_.velocity[k];
-    if (k < small)
-      drift2 = std::max(drift2, (p_.position[k] - position_at_build_[k]).squaredNorm());
-  }
+  };
+  double drift2 = 0.0;
+  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
+    double farthest = 0.0;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      advance(k);
+      farthest = std::max(farthest, (p_.position[k] - position_at_build_[k]).squaredNorm());
+    }
+#pragma omp critical(gdrag_grain_drift)
+    drift2 = std::max(drift2, farthest);
+  });
   grain_drift_ = std::sqrt(drift2);
-  // Orientation of the large particles: q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
+  // Large particles; their orientation follows q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
   for (std::size_t k = small_count_; k < p_.size(); ++k) {
+    advance(k);
     const Vec3& w = p_.angular_velocity[k];
     const double angle = w.norm() * dt;
     if (angle > 0) {
@@ -161,11 +168,54 @@ void Engine::kick_and_drift() {
 
 void Engine::kick() {
   const double half = 0.5 * settings_.dt;
-  const std::int64_t n = static_cast<std::int64_t>(p_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMinimum)
-  for (std::int64_t k = 0; k < n; ++k) {
+  auto kick_one = [&](std::size_t k) {
     p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
     p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
+  };
+  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t k = begin; k < end; ++k) kick_one(k);
+  });
+  for (std::size_t k = small_count_; k < p_.size(); ++k) kick_one(k);
+}
+
+void Engine::split_grains_for_threads() {
+  const int threads = small_count_ > kParallelMinimum ? std::max(1, omp_get_max_threads()) : 1;
+  thread_split_.assign(threads + 1, small_count_);
+  thread_split_[0] = 0;
+  // The work that comes before grain i: the pairs in its row and the partner shares it gathers
+  // (both prefix sums already), and a few units for its own update.
+  auto work_before = [&](std::uint32_t i) {
+    return static_cast<double>(pairs_.row_start[i]) + static_cast<double>(pairs_.reverse_start[i]) +
+           4.0 * i;
+  };
+  const double total = work_before(small_count_);
+  for (int t = 1; t < threads; ++t) {
+    const double target = total * t / threads;
+    std::uint32_t lo = thread_split_[t - 1], hi = small_count_;
+    while (lo < hi) {
+      const std::uint32_t mid = lo + (hi - lo) / 2;
+      if (work_before(mid) < target)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    thread_split_[t] = lo;
+  }
+}
+
+template <class Body>
+void Engine::for_grain_ranges(Body&& body) {
+  const int threads = small_count_ > kParallelMinimum ? std::max(1, omp_get_max_threads()) : 1;
+  if (thread_split_.size() != static_cast<std::size_t>(threads) + 1) split_grains_for_threads();
+  if (threads == 1) {
+    body(std::uint32_t{0}, small_count_);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  {
+    // A team smaller than asked for takes the remaining ranges in turn.
+    for (int r = omp_get_thread_num(); r < threads; r += omp_get_num_threads())
+      body(thread_split_[r], thread_split_[r + 1]);
   }
 }
 
@@ -234,6 +284,7 @@ void Engine::rebuild() {
   build_wall_lists(order);
   for (LargeList& list : large_lists_) refresh_large_list(list, order);
   stats_.pairs = pairs_.partner.size();
+  split_grains_for_threads();
 }
 
 void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, const PairList& old) {
@@ -455,60 +506,60 @@ void Engine::compute_forces_with(bool advance_springs) {
 // pair for gather_partner_forces().
 template <RollingModel kRolling>
 void Engine::grain_pair_forces(bool advance_springs) {
-  const std::int64_t small = small_count_;
   const double dt = settings_.dt;
   PairList& pl = pairs_;
-#pragma omp parallel for schedule(static, 256) if (small > kParallelMinimum)
-  for (std::int64_t i = 0; i < small; ++i) {
-    Vec3 f = Vec3::Zero();
-    Vec3 t = Vec3::Zero();
-    const Vec3 xi = p_.position[i];
-    const double ri = p_.radius[i];
-    const MaterialId mi = p_.material[i];
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-      const std::uint32_t j = pl.partner[k];
-      const Vec3 d = xi - p_.position[j];
-      const double reach = ri + p_.radius[j];
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= reach * reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
-        pl.history[k] = ContactHistory{};
-        pl.force[k].setZero();
-        pl.partner_torque[k].setZero();
-        pl.overlap[k] = 0;
-        continue;
+  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t i = begin; i < end; ++i) {
+      Vec3 f = Vec3::Zero();
+      Vec3 t = Vec3::Zero();
+      const Vec3 xi = p_.position[i];
+      const double ri = p_.radius[i];
+      const MaterialId mi = p_.material[i];
+      for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+        const std::uint32_t j = pl.partner[k];
+        const Vec3 d = xi - p_.position[j];
+        const double reach = ri + p_.radius[j];
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= reach * reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
+          pl.history[k] = ContactHistory{};
+          pl.force[k].setZero();
+          pl.partner_torque[k].setZero();
+          pl.overlap[k] = 0;
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        const ContactGeometry g = pair_geometry(i, j, d / dist, reach - dist);
+        const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
+                                                       pl.history[k], advance_springs);
+        f += c.force;
+        t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
+        pl.force[k] = c.force;
+        pl.partner_torque[k] =
+            -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+        pl.overlap[k] = g.overlap;
       }
-      const double dist = std::sqrt(dist2);
-      const ContactGeometry g =
-          pair_geometry(static_cast<std::uint32_t>(i), j, d / dist, reach - dist);
-      const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
-                                                     pl.history[k], advance_springs);
-      f += c.force;
-      t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-      pl.force[k] = c.force;
-      pl.partner_torque[k] = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
-      pl.overlap[k] = g.overlap;
+      p_.force[i] = f;
+      p_.torque[i] = t;
     }
-    p_.force[i] = f;
-    p_.torque[i] = t;
-  }
+  });
 }
 
 void Engine::gather_partner_forces() {
-  const std::int64_t small = small_count_;
   const Vec3 gravity = settings_.gravity;
   const PairList& pl = pairs_;
-#pragma omp parallel for schedule(static, 256) if (small > kParallelMinimum)
-  for (std::int64_t j = 0; j < small; ++j) {
-    Vec3 f = p_.force[j];
-    Vec3 t = p_.torque[j];
-    for (std::uint32_t m = pl.reverse_start[j]; m < pl.reverse_start[j + 1]; ++m) {
-      const std::uint32_t k = pl.reverse_pair[m];
-      f -= pl.force[k];
-      t += pl.partner_torque[k];
+  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t j = begin; j < end; ++j) {
+      Vec3 f = p_.force[j];
+      Vec3 t = p_.torque[j];
+      for (std::uint32_t m = pl.reverse_start[j]; m < pl.reverse_start[j + 1]; ++m) {
+        const std::uint32_t k = pl.reverse_pair[m];
+        f -= pl.force[k];
+        t += pl.partner_torque[k];
+      }
+      p_.force[j] = f + p_.mass[j] * gravity;
+      p_.torque[j] = t;
     }
-    p_.force[j] = f + p_.mass[j] * gravity;
-    p_.torque[j] = t;
-  }
+  });
   for (std::size_t k = small_count_; k < p_.size(); ++k) {
     p_.force[k] = p_.mass[k] * gravity;
     p_.torque[k].setZero();

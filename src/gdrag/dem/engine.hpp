@@ -140,6 +140,12 @@ class Engine {
   void refresh_large_list(LargeList& list, const std::vector<std::uint32_t>& old_of_new);
   bool large_list_stale(const LargeList& list) const;
   double large_skin_of(std::uint32_t owner) const;
+  // Splits the grains into one contiguous range per thread with equal work (pairs, partner
+  // shares, one update each), and runs body(begin, end) on each range in parallel. Every loop
+  // over grains uses the same ranges, so a thread keeps working on data in its own core's cache.
+  void split_grains_for_threads();
+  template <class Body>
+  void for_grain_ranges(Body&& body);
   void compute_forces(bool advance_springs = true);
   template <RollingModel kRolling>
   void compute_forces_with(bool advance_springs);
@@ -179,6 +185,7 @@ class Engine {
   std::vector<std::uint32_t> grid_order_;  // grain indices by cell (identity when sorted)
 
   PairList pairs_;
+  std::vector<std::uint32_t> thread_split_;  // grains [split[t], split[t+1]) go to thread t
   std::vector<LargeList> large_lists_;
   std::vector<WallList> wall_lists_;
   // Contacts of large particles with walls and with each other, keyed by (id, id or −1 − wall).
