@@ -346,6 +346,8 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
           find_sorted(old.partner, old.row_start[owner], old.row_start[owner + 1], other);
       if (found == kNone) continue;
       pairs_.history[q] = a < b ? old.history[found] : reversed(old.history[found]);
+      // The overlap comes along as the marker of a contact (see grain_pair_forces).
+      pairs_.overlap[q] = old.overlap[found];
     }
   }
   // Reverse index: for each grain, the pairs in which it is the partner, in pair order.
@@ -520,14 +522,18 @@ void Engine::grain_pair_forces(bool advance_springs) {
         const Vec3 d = xi - p_.position[j];
         const double reach = ri + p_.radius[j];
         const double dist2 = d.squaredNorm();
-        if (dist2 >= reach * reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
-          pl.history[k] = ContactHistory{};
-          pl.force[k].setZero();
-          pl.partner_torque[k].setZero();
-          pl.overlap[k] = 0;
+        const double dist = dist2 < reach * reach ? std::sqrt(dist2) : reach;
+        if (dist >= reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
+          // A pair that was apart already holds zeros (overlap 0 ⇒ no history, no force):
+          // most pairs in the list are apart, and not writing them saves memory traffic.
+          if (pl.overlap[k] != 0) {
+            pl.history[k] = ContactHistory{};
+            pl.force[k].setZero();
+            pl.partner_torque[k].setZero();
+            pl.overlap[k] = 0;
+          }
           continue;
         }
-        const double dist = std::sqrt(dist2);
         const ContactGeometry g = pair_geometry(i, j, d / dist, reach - dist);
         const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
                                                        pl.history[k], advance_springs);
