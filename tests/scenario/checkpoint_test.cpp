@@ -34,6 +34,28 @@ TEST(CheckpointTest, ARunResumedFromEitherCheckpointContinuesBitIdentically) {
             test::read_text(whole("trajectory.csv")));
 }
 
+TEST(CheckpointTest, PreparationTakesItsOwnStepAndCheckpointsCarryTheImpacts) {
+  test::TempDir here;
+  SmallImpact config;
+  config.grains = 150;
+  config.relax_duration = 0.004;
+  config.duration = 0.001;
+  std::string toml = test::small_impact_toml(config);
+  toml.replace(toml.find("dt = \"auto\""), 11, "dt = 8e-6\npreparation_dt = 1.6e-5");
+  ImpactRunOptions options;
+  options.out_dir = here.path();
+  options.threads = 1;
+  const ImpactRunResult result = run_impact(test::impact_spec_from(toml), options);
+  ASSERT_EQ(result.stages.size(), 3u);
+  EXPECT_EQ(result.stages[0].details["dt"], 1.6e-5);  // settle
+  EXPECT_EQ(result.stages[1].details["dt"], 1.6e-5);  // relax
+  // The time each stage simulated is its steps times its own step (to round-off).
+  EXPECT_NEAR(result.stages[1].simulated_time, result.stages[1].steps * 1.6e-5, 1e-12);
+  EXPECT_NEAR(result.stages[2].simulated_time, result.stages[2].steps * 8e-6, 1e-12);
+  EXPECT_EQ(read_checkpoint(here / "prepared.gdck").engine.settings().dt, 8e-6);
+  EXPECT_EQ(read_checkpoint(here / "relaxed.gdck").engine.settings().dt, 8e-6);
+}
+
 TEST(CheckpointTest, RefusesADamagedCheckpoint) {
   test::TempDir here;
   std::string bytes = test::read_text(whole("relaxed.gdck"));

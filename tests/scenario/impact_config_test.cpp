@@ -54,6 +54,9 @@ TEST(ImpactConfig, BadValuesNameTheirKey) {
   EXPECT_THAT(error_of(replaced(good, "count = 600", "count = 600\nfill_height = 0.02")),
               HasSubstr("'bed.count': give either count or fill_height"));
   EXPECT_THAT(error_of(replaced(good, "v0 = 1.5", "v0 = -1")), HasSubstr("'projectile.v0'"));
+  // The grains' Rayleigh time is 4.23e-5 s; the limit is half of it.
+  EXPECT_THAT(error_of(replaced(good, "dt = \"auto\"", "dt = \"auto\"\npreparation_dt = 3e-5")),
+              HasSubstr("'simulation.preparation_dt': 3e-05 s is above the stability limit"));
   EXPECT_THAT(error_of(replaced(good, "mass = 0.002", "")),
               HasSubstr("'projectile.mass': missing"));
   EXPECT_THAT(error_of(replaced(good, "material = \"shell\"", "material = \"steel\"")),

@@ -76,6 +76,11 @@ std::size_t Engine::index_of(std::int64_t id) const {
   fail("no particle with id {}", id);
 }
 
+void Engine::set_time_step(double dt) {
+  if (!(dt > 0)) fail("the time step must be positive (got {})", dt);
+  settings_.dt = dt;
+}
+
 void Engine::zero_velocities() {
   for (std::size_t k = 0; k < p_.size(); ++k) {
     p_.velocity[k].setZero();

@@ -74,6 +74,8 @@ class Engine {
   const MaterialTable& materials() const { return materials_; }
   const EngineSettings& settings() const { return settings_; }
   void set_gravity(const Vec3& gravity) { settings_.gravity = gravity; }
+  // A new time step from the next step on (velocity Verlet needs nothing recomputed).
+  void set_time_step(double dt);
   // Sets every velocity and spin to zero (quenching a bed).
   void zero_velocities();
   // Replaces one particle's velocity and spin (launching a projectile).

@@ -135,6 +135,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
   report.simulated_time = engine.time() - t0;
   report.wall_time = seconds_since(start);
   report.details = {{"gravity", bed.preparation_gravity},
+                    {"dt", engine.settings().dt},
                     {"kinetic_energy_per_grain_over_mgd", ratio},
                     {"settled", ratio < bed.settle_energy}};
   progress.end(report.ended_by);
@@ -180,6 +181,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
   report.simulated_time = engine.time() - t0;
   report.wall_time = seconds_since(start);
   report.details = {{"gravity", gravity.norm()},
+                    {"dt", engine.settings().dt},
                     {"expansion", expansion},
                     {"quenched", relaxation.quench},
                     {"contacts_at_end", engine.contact_count()}};

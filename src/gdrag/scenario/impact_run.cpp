@@ -114,14 +114,19 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
   if (!source.empty()) {
     bed.emplace(bed_from_checkpoint(source));
     check_compatible(*bed, spec, source);
-  } else {
+  }
+  const double impact_dt = bed ? bed->engine.settings().dt : spec.simulation.engine.dt;
+  const double preparation_dt = spec.preparation_dt.value_or(impact_dt);
+  if (!bed) {
     if (!spec.region) fail("the bed has no region to measure");
     bed.emplace(build_bed(spec));
     bed->region = *spec.region;
     bed->floor_z = spec.floor_z;
     bed->origin_config_hash = spec.simulation.config_hash;
     bed->seed = spec.simulation.seed;
+    bed->engine.set_time_step(preparation_dt);
     stages.push_back(settle_bed(bed->engine, spec.bed, progress));
+    bed->engine.set_time_step(impact_dt);
     bed->history.push_back(stage_json(stages.back()));
     if (!out_dir.empty()) {
       checkpoints.push_back(out_dir / "prepared.gdck");
@@ -138,8 +143,10 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
           fmt::join(gravity, ", "));
     return std::move(*bed);
   }
+  bed->engine.set_time_step(preparation_dt);
   stages.push_back(
       relax_bed(bed->engine, spec.relaxation, spec.bed, bed->region, gravity, progress));
+  bed->engine.set_time_step(impact_dt);
   bed->history.push_back(stage_json(stages.back()));
   bed->stage = BedStage::relaxed;
   if (!out_dir.empty()) {

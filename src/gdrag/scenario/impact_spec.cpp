@@ -245,6 +245,10 @@ ImpactSpec read_impact_spec(const io::ConfigDocument& document) {
     spec.simulation.rayleigh_time = smallest_rayleigh_time(probes, materials);
     spec.simulation.engine.dt = resolve_time_step(simulation, spec.simulation.rayleigh_time);
   }
+  if (simulation.has("preparation_dt")) {
+    const double rayleigh = smallest_rayleigh_time(probes, materials);
+    spec.preparation_dt = resolve_time_step(simulation, rayleigh, "preparation_dt");
+  }
   return spec;
 }
 

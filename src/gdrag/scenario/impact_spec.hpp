@@ -62,6 +62,10 @@ struct ImpactSpec {
   RelaxationSpec relaxation;
   std::optional<ProjectileSpec> projectile;
   ImpactOutputSpec output;
+  // [simulation] preparation_dt: the step of settling and relaxation (default: dt). A bed at
+  // rest or expanding slowly has longer contacts than grains hit at v0, so it may take a longer
+  // step within the same stability limit. Checkpoints always carry the impact's dt.
+  std::optional<double> preparation_dt;
   std::optional<BedRegion> region;  // where the bed is measured (a checkpoint brings its own)
   std::optional<double> floor_z;    // the floor (a plane facing +z), when there is one
   // The time step is resolved in simulation.engine.dt, except for a bed from [bed] checkpoint:

@@ -134,23 +134,24 @@ double smallest_rayleigh_time(const dem::ParticleStore& particles,
   return smallest;
 }
 
-double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time) {
-  const toml::node* node = simulation.node("dt");
+double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time,
+                         const std::string& key) {
+  const toml::node* node = simulation.node(key);
   if (node == nullptr)
-    simulation.fail_at("dt", "missing; expected a time step in seconds or \"auto\"");
+    simulation.fail_at(key, "missing; expected a time step in seconds or \"auto\"");
   if (auto text = node->value_exact<std::string>()) {
     if (*text != "auto")
-      simulation.fail_at("dt", fmt::format("expected a number or \"auto\", got \"{}\"", *text));
+      simulation.fail_at(key, fmt::format("expected a number or \"auto\", got \"{}\"", *text));
     if (!std::isfinite(rayleigh_time))
-      simulation.fail_at("dt", "\"auto\" needs at least one particle");
+      simulation.fail_at(key, "\"auto\" needs at least one particle");
     return kAutoStepFraction * rayleigh_time;
   }
-  const double dt = simulation.number("dt");
-  if (!(dt > 0)) simulation.fail_at("dt", fmt::format("must be positive (got {})", dt));
+  const double dt = simulation.number(key);
+  if (!(dt > 0)) simulation.fail_at(key, fmt::format("must be positive (got {})", dt));
   const double limit = kStableFraction * rayleigh_time;
   if (dt > limit)
     simulation.fail_at(
-        "dt",
+        key,
         fmt::format("{} s is above the stability limit {:.4g} s ({} × the smallest "
                     "Rayleigh time {:.4g} s); use at most that, or \"auto\" ({:.4g} s)",
                     dt, limit, kStableFraction, rayleigh_time, kAutoStepFraction * rayleigh_time));

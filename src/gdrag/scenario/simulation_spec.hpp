@@ -53,7 +53,8 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document);
 // The smallest Rayleigh time of the particles in `spec`, and the step the config asked for.
 double smallest_rayleigh_time(const dem::ParticleStore& particles,
                               const dem::MaterialTable& materials);
-double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time);
+double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time,
+                         const std::string& key = "dt");
 
 // Refuses particles that overlap each other or a wall, naming the first such pair.
 void check_no_initial_overlaps(const dem::ParticleStore& particles,
