@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# Side-by-side throughput on the shared settled 50,000-grain bed (../shared/bench): gdrag on 1 and
-# 2 threads, LIGGGHTS 3.8 on 1 process, LAMMPS on 2 MPI ranks split along x. Same law, walls,
-# dt (5e-6 s) and skin (0.4 mm); each times STEPS steps after 200 warm-up steps.
-# Prints particle-steps/s for each and the ratios. Needs `scripts/install-deps.sh --peers`.
-# Usage: bench/peers/run.sh [STEPS]   (default 2000)
+# Side-by-side throughput on a settled bed: gdrag on 1 and 2 threads, LIGGGHTS 3.8 on 1 process,
+# LAMMPS on 2 MPI ranks split along x. Same law, walls, dt (5e-6 s) and skin (0.4 mm); each
+# times STEPS steps after 200 warm-up steps. Prints particle-steps/s for each and the ratios.
+# Needs `scripts/install-deps.sh --peers`.
+#
+# Usage: bench/peers/run.sh [STEPS [PACKING.csv CYLINDER_RADIUS]]   (default 2000 steps)
+#   Without a packing: the shared settled 50,000-grain bed (../shared/bench, cylinder 0.08 m).
+#   With one (x,y,z,radius columns; e.g. `gdrag packing prepared.gdck --out bed.csv` of a bed
+#   gdrag prepared): that bed, in a cylinder of the given radius on the floor z = 0.
 set -euo pipefail
 steps=${1:-2000}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -12,8 +16,25 @@ shared=$(cd "$repo/../shared/bench" && pwd)
 gdrag=${GDRAG:-$repo/build/release/src/gdrag/cli/gdrag}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cp "$shared/bed50k.data" "$work/"
-particles=50000
+gdrag_bed=()
+if [[ $# -ge 3 ]]; then
+  packing=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
+  radius=$3
+  # LIGGGHTS/LAMMPS data file: id type diameter density x y z (EPP, 117 kg/m³).
+  awk -F, -v r="$radius" 'NR == 1 { next }
+    { n++; line[n] = sprintf("%d 1 %.17g 117 %.17g %.17g %.17g", n, 2 * $4, $1, $2, $3)
+      if ($3 + $4 > top) top = $3 + $4 }
+    END { print "LIGGGHTS data file: a packing exported by gdrag\n"
+          printf "%d atoms\n1 atom types\n\n", n
+          printf "%.6g %.6g xlo xhi\n%.6g %.6g ylo yhi\n-0.001 %.6g zlo zhi\n\nAtoms\n\n", \
+                 -r - 0.002, r + 0.002, -r - 0.002, r + 0.002, top + 0.05
+          for (k = 1; k <= n; k++) print line[k] }' "$packing" > "$work/bed.data"
+  gdrag_bed=(--set "bed.from=\"$packing\"" --set "walls[0].radius=$radius")
+else
+  radius=0.08
+  cp "$shared/bed50k.data" "$work/bed.data"
+fi
+particles=$(awk '/ atoms$/ { print $1; exit }' "$work/bed.data")
 
 rate_from_loop_time() {  # LIGGGHTS/LAMMPS log → particle-steps/s of the last "Loop time"
   local seconds
@@ -22,16 +43,22 @@ rate_from_loop_time() {  # LIGGGHTS/LAMMPS log → particle-steps/s of the last 
 }
 
 gdrag_rate() {
-  "$gdrag" bench "$here/gdrag-bed50k.toml" --steps "$steps" --threads "$1" | tail -n 1 | awk '{print $2}'
+  "$gdrag" bench "$here/gdrag-bed50k.toml" "${gdrag_bed[@]}" --steps "$steps" --threads "$1" |
+    tail -n 1 | awk '{print $2}'
 }
 
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -n 1), $(nproc) cores"
+echo "bed: $particles grains, cylinder radius $radius m"
 g1=$(gdrag_rate 1); echo "gdrag    1 thread : $g1 particle-steps/s"
 g2=$(gdrag_rate 2); echo "gdrag    2 threads: $g2 particle-steps/s"
-sed "s/@STEPS@/$steps/" "$shared/liggghts-bed50k.in" > "$work/liggghts.in"
+bed_inputs() {  # the shared input with this bed's data file and cylinder
+  sed "s/bed50k.data/bed.data/; s/zcylinder 0.08/zcylinder $radius/" "$1"
+}
+bed_inputs "$shared/liggghts-bed50k.in" | sed "s/@STEPS@/$steps/" > "$work/liggghts.in"
 (cd "$work" && liggghts -in liggghts.in -log liggghts.log > /dev/null)
 l1=$(rate_from_loop_time "$work/liggghts.log"); echo "LIGGGHTS 1 process: $l1 particle-steps/s"
-sed "s/^run 2000$/run $steps/; s/^read_data/processors 2 1 1\nread_data/" "$shared/lammps-bed50k.in" > "$work/lammps.in"
+bed_inputs "$shared/lammps-bed50k.in" |
+  sed "s/^run 2000$/run $steps/; s/^read_data/processors 2 1 1\nread_data/" > "$work/lammps.in"
 (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np 2 lmp -in lammps.in -log lammps.log > /dev/null)
 m2=$(rate_from_loop_time "$work/lammps.log"); echo "LAMMPS   2 ranks  : $m2 particle-steps/s"
 awk -v g1="$g1" -v g2="$g2" -v l1="$l1" -v m2="$m2" 'BEGIN {

@@ -6,6 +6,8 @@
 
 #include "gdrag/io/json_file.hpp"
 #include "gdrag/scenario/impact_spec.hpp"
+#include "gdrag/scenario/packing_file.hpp"
+#include "gdrag/scenario/checkpoint.hpp"
 #include "scenario/impact_test_support.hpp"
 #include "support/test_support.hpp"
 
@@ -112,6 +114,30 @@ TEST(ImpactConfig, GdragRunWritesTheOutputsAndGdragBenchTimesTheImpact) {
   ASSERT_EQ(bench.exit_code, 0) << bench.output;
   EXPECT_THAT(bench.output, HasSubstr("601 particles"));  // the bed and the projectile
   EXPECT_THAT(bench.output, ::testing::MatchesRegex("(.|\n)*particle-steps/s: [0-9.e+]+\n$"));
+}
+
+TEST(ImpactConfig, GdragPackingExportsACheckpointThatABedReadsBackExactly) {
+  test::TempDir dir;
+  const std::filesystem::path checkpoint = test::shared_bed().path("relaxed.gdck");
+  const auto r = test::run_gdrag(fmt::format("packing {} --out {}", checkpoint.string(),
+                                             (dir / "bed.csv").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("600 particles"));
+  const dem::Engine engine = read_checkpoint(checkpoint).engine;
+  dem::ParticleStore back;
+  read_packing_csv(dir / "bed.csv", 0, 1.0, 0, back);
+  ASSERT_EQ(back.size(), engine.particles().size());
+  for (std::int64_t id = 0; id < 600; ++id) {
+    const std::size_t k = engine.index_of(id);
+    EXPECT_EQ(back.position[id], engine.particles().position[k]) << id;  // exact round trip
+    EXPECT_EQ(back.velocity[id], engine.particles().velocity[k]) << id;
+    EXPECT_EQ(back.radius[id], engine.particles().radius[k]) << id;
+  }
+  const auto bad = test::run_gdrag(fmt::format("packing {} --out {}", (dir / "none.gdck").string(),
+                                               (dir / "x.csv").string()));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("none.gdck"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
 }
 
 TEST(ImpactConfig, GdragRunRefusesADamagedCheckpointClearly) {

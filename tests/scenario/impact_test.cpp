@@ -1,3 +1,4 @@
+#include "gdrag/core/error.hpp"
 #include "gdrag/scenario/impact_stage.hpp"
 
 #include <gtest/gtest.h>
@@ -81,12 +82,27 @@ angular_velocity = [0, 3, 0]
 
 INSTANTIATE_TEST_SUITE_P(PaperGravities, Ballistic, ::testing::Values(0.0, 1e-4, 0.165, 0.38, 1.0));
 
+TEST(Impact, TheImpactSkinReplacesTheBedsFromTheLaunchOn) {
+  test::SmallImpact config;
+  config.extra = "[neighbor]\nimpact_skin = 0.0009\n";
+  const ImpactSpec spec = test::impact_spec_from(test::small_impact_toml(config));
+  Checkpoint settled = read_checkpoint(test::shared_bed().path("prepared.gdck"));
+  const double bed_skin = settled.engine.settings().skin;
+  EXPECT_NE(bed_skin, 0.0009);
+  const std::uint64_t builds = settled.engine.neighbor_stats().rebuilds;
+  launch_projectile(settled.engine, spec, *spec.region);
+  EXPECT_EQ(settled.engine.settings().skin, 0.0009);
+  EXPECT_EQ(settled.engine.neighbor_stats().rebuilds, builds + 1);  // rebuilt with it at once
+  config.extra = "[neighbor]\nimpact_skin = 0\n";
+  EXPECT_THROW(test::impact_spec_from(test::small_impact_toml(config)), UserError);
+}
+
 TEST(Impact, InMicrogravityTheMomentumTheProjectileLosesGoesToTheBedAndWalls) {
   const ImpactSpec spec = test::impact_spec_from(test::small_impact_toml({}));
   Checkpoint settled = read_checkpoint(test::shared_bed().path("prepared.gdck"));
   dem::Engine& engine = settled.engine;
   engine.set_gravity(Vec3::Zero());
-  const std::int64_t id = launch_projectile(engine, *spec.projectile, *spec.region);
+  const std::int64_t id = launch_projectile(engine, spec, *spec.region);
 
   // Momentum of the projectile and of the grains; the walls' share from their contact forces,
   // integrated as velocity Verlet does (trapezoid), so the balance is exact up to round-off.

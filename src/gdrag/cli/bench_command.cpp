@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include "gdrag/cli/cli_support.hpp"
+#include "gdrag/cli/impact_report.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/config.hpp"
 #include "gdrag/scenario/impact_run.hpp"
@@ -19,6 +20,7 @@ void add_bench_command(CLI::App& app) {
     std::uint64_t warmup = 200;
     int threads = 0;
     std::string from;
+    std::vector<std::string> overrides;
   };
   auto o = std::make_shared<Options>();
   command->add_option("config", o->config, "The config (TOML) whose initial state is timed")
@@ -28,8 +30,9 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
   command->add_option("--from", o->from,
                       "Impact configs: the bed checkpoint to start from (else it is prepared)");
+  add_override_option(*command, o->overrides);
   set_action(*command, [o] {
-    const io::ConfigDocument document = io::ConfigDocument::load(o->config);
+    const io::ConfigDocument document = load_config(o->config, o->overrides);
     scenario::BenchResult r;
     double dt = 0.0;
     if (scenario::is_impact_config(document)) {

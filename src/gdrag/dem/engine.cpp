@@ -81,6 +81,12 @@ void Engine::set_time_step(double dt) {
   settings_.dt = dt;
 }
 
+void Engine::set_skin(double skin) {
+  if (!(skin > 0)) fail("the skin must be positive (got {} m)", skin);
+  settings_.skin = skin;
+  rebuild();
+}
+
 void Engine::zero_velocities() {
   for (std::size_t k = 0; k < p_.size(); ++k) {
     p_.velocity[k].setZero();
@@ -283,9 +289,9 @@ void Engine::rebuild() {
   // `order` is now old_of_new: the index each particle had before this rebuild.
   position_at_build_.assign(p_.position.begin(), p_.position.begin() + small_count_);
   grain_drift_ = 0.0;
-  PairList old = std::move(pairs_);
-  pairs_ = PairList{};
-  build_grain_pairs(order, old);
+  // The last list becomes the old one; the one before lends its buffers to the new list.
+  std::swap(pairs_, spare_pairs_);
+  build_grain_pairs(order, spare_pairs_);
   build_wall_lists(order);
   for (LargeList& list : large_lists_) refresh_large_list(list, order);
   stats_.pairs = pairs_.partner.size();
@@ -293,12 +299,11 @@ void Engine::rebuild() {
 }
 
 void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, const PairList& old) {
-  const std::int64_t small = small_count_;
+  const std::uint32_t small = small_count_;
   const double skin = settings_.skin;
   const double inv = 1.0 / cell_size_;
-  pairs_.row_start.assign(small + 1, 0);
-  // Visits the candidates of grain i (j > i in the 27 cells around it) in increasing j.
-  auto for_each_neighbor = [&](std::int64_t i, auto&& visit) {
+  // Visits the candidates of grain i (j > i in the 27 cells around it).
+  auto for_each_neighbor = [&](std::uint32_t i, auto&& visit) {
     const Vec3 u = (p_.position[i] - grid_origin_) * inv;
     const std::int64_t cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
     const std::int64_t cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.y()), 0, ny_ - 1);
@@ -318,50 +323,68 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
           }
         }
   };
-#pragma omp parallel for schedule(dynamic, 512) if (small > kParallelMinimum)
-  for (std::int64_t i = 0; i < small; ++i) {
-    std::uint32_t count = 0;
-    for_each_neighbor(i, [&](std::uint32_t) { ++count; });
-    pairs_.row_start[i + 1] = count;
-  }
-  for (std::int64_t i = 0; i < small; ++i) pairs_.row_start[i + 1] += pairs_.row_start[i];
-  const std::size_t total = pairs_.row_start[small];
-  pairs_.partner.resize(total);
-  pairs_.history.assign(total, ContactHistory{});
-  pairs_.force.assign(total, Vec3::Zero());
-  pairs_.partner_torque.assign(total, Vec3::Zero());
-  pairs_.overlap.assign(total, 0.0);
-  const bool has_old = !old.partner.empty();
-#pragma omp parallel for schedule(dynamic, 512) if (small > kParallelMinimum)
-  for (std::int64_t i = 0; i < small; ++i) {
-    std::uint32_t k = pairs_.row_start[i];
-    for_each_neighbor(i, [&](std::uint32_t j) { pairs_.partner[k++] = j; });
-    const auto first = pairs_.partner.begin() + pairs_.row_start[i];
-    const auto last = pairs_.partner.begin() + pairs_.row_start[i + 1];
-    if (!std::is_sorted(first, last)) std::sort(first, last);
-    if (!has_old) continue;
-    // Carry the contact history over: the pair was stored under the lower old index.
-    for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
-      const std::uint32_t a = old_of_new[i];
-      const std::uint32_t b = old_of_new[pairs_.partner[q]];
-      const std::uint32_t owner = std::min(a, b);
-      const std::uint32_t other = std::max(a, b);
-      if (owner >= old.row_start.size() - 1) continue;
-      const std::uint32_t found =
-          find_sorted(old.partner, old.row_start[owner], old.row_start[owner + 1], other);
-      if (found == kNone) continue;
-      pairs_.history[q] = a < b ? old.history[found] : reversed(old.history[found]);
-      // The overlap comes along as the marker of a contact (see grain_pair_forces).
-      pairs_.overlap[q] = old.overlap[found];
+  // One search: each block of rows collects its partners in its own buffer (rows sorted), and
+  // the blocks are then laid end to end. The list is the same for any number of blocks.
+  const int blocks = small > kParallelMinimum ? std::max(1, omp_get_max_threads()) : 1;
+  search_buffers_.resize(blocks);
+  pairs_.row_start.resize(small + 1);
+  pairs_.row_start[0] = 0;
+  auto block_begin = [&](int b) {
+    return static_cast<std::uint32_t>(static_cast<std::uint64_t>(small) * b / blocks);
+  };
+#pragma omp parallel num_threads(blocks) if (blocks > 1)
+  for (int b = omp_get_thread_num(); b < blocks; b += omp_get_num_threads()) {
+    std::vector<std::uint32_t>& found = search_buffers_[b];
+    found.clear();
+    for (std::uint32_t i = block_begin(b); i < block_begin(b + 1); ++i) {
+      const std::size_t first = found.size();
+      for_each_neighbor(i, [&](std::uint32_t j) { found.push_back(j); });
+      std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
+      pairs_.row_start[i + 1] = static_cast<std::uint32_t>(found.size() - first);
     }
+  }
+  for (std::uint32_t i = 0; i < small; ++i) pairs_.row_start[i + 1] += pairs_.row_start[i];
+  const std::size_t total = pairs_.row_start[small];
+  // Sized without clearing: every element is written below.
+  pairs_.partner.resize(total);
+  pairs_.history.resize(total);
+  pairs_.force.resize(total);
+  pairs_.partner_torque.resize(total);
+  pairs_.overlap.resize(total);
+  const bool has_old = !old.partner.empty();
+#pragma omp parallel num_threads(blocks) if (blocks > 1)
+  for (int b = omp_get_thread_num(); b < blocks; b += omp_get_num_threads()) {
+    const std::uint32_t begin = block_begin(b), end = block_begin(b + 1);
+    std::copy(search_buffers_[b].begin(), search_buffers_[b].end(),
+              pairs_.partner.begin() + pairs_.row_start[begin]);
+    for (std::uint32_t i = begin; i < end; ++i)
+      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
+        pairs_.history[q] = ContactHistory{};
+        pairs_.force[q].setZero();
+        pairs_.partner_torque[q].setZero();
+        pairs_.overlap[q] = 0.0;
+        if (!has_old) continue;
+        // Carry the contact history over: the pair was stored under the lower old index.
+        const std::uint32_t a = old_of_new[i];
+        const std::uint32_t c = old_of_new[pairs_.partner[q]];
+        const std::uint32_t owner = std::min(a, c);
+        if (owner >= old.row_start.size() - 1) continue;
+        const std::uint32_t found = find_sorted(old.partner, old.row_start[owner],
+                                                old.row_start[owner + 1], std::max(a, c));
+        if (found == kNone) continue;
+        pairs_.history[q] = a < c ? old.history[found] : reversed(old.history[found]);
+        // The overlap comes along as the marker of a contact (see grain_pair_forces).
+        pairs_.overlap[q] = old.overlap[found];
+      }
   }
   // Reverse index: for each grain, the pairs in which it is the partner, in pair order.
   pairs_.reverse_start.assign(small + 1, 0);
   for (std::uint32_t j : pairs_.partner) ++pairs_.reverse_start[j + 1];
-  for (std::int64_t i = 0; i < small; ++i) pairs_.reverse_start[i + 1] += pairs_.reverse_start[i];
+  for (std::uint32_t i = 0; i < small; ++i) pairs_.reverse_start[i + 1] += pairs_.reverse_start[i];
   pairs_.reverse_pair.resize(total);
-  std::vector<std::uint32_t> fill(pairs_.reverse_start.begin(), pairs_.reverse_start.end() - 1);
-  for (std::uint32_t k = 0; k < total; ++k) pairs_.reverse_pair[fill[pairs_.partner[k]]++] = k;
+  reverse_fill_.assign(pairs_.reverse_start.begin(), pairs_.reverse_start.end() - 1);
+  for (std::uint32_t k = 0; k < total; ++k)
+    pairs_.reverse_pair[reverse_fill_[pairs_.partner[k]]++] = k;
 }
 
 void Engine::build_wall_lists(const std::vector<std::uint32_t>& old_of_new) {

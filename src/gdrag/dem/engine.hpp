@@ -76,6 +76,8 @@ class Engine {
   void set_gravity(const Vec3& gravity) { settings_.gravity = gravity; }
   // A new time step from the next step on (velocity Verlet needs nothing recomputed).
   void set_time_step(double dt);
+  // A new skin for the grains' list; the list is rebuilt with it now.
+  void set_skin(double skin);
   // Sets every velocity and spin to zero (quenching a bed).
   void zero_velocities();
   // Replaces one particle's velocity and spin (launching a projectile).
@@ -187,6 +189,11 @@ class Engine {
   std::vector<std::uint32_t> grid_order_;  // grain indices by cell (identity when sorted)
 
   PairList pairs_;
+  // Buffers kept between neighbour-list builds (the previous list, the search's partners, the
+  // reverse index's fill), so that a build reuses memory instead of touching fresh pages.
+  PairList spare_pairs_;
+  std::vector<std::vector<std::uint32_t>> search_buffers_;
+  std::vector<std::uint32_t> reverse_fill_;
   std::vector<std::uint32_t> thread_split_;  // grains [split[t], split[t+1]) go to thread t
   std::vector<LargeList> large_lists_;
   std::vector<WallList> wall_lists_;

@@ -32,11 +32,16 @@ void ParticleStore::fix(std::size_t k) {
 }
 
 namespace {
+// values[k] = values[order[k]]. The scratch buffer is kept from call to call: grains are sorted
+// at every neighbour-list build, and fresh buffers of that size would be new pages each time.
 template <class T>
 void apply(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(values.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = values[order[k]];
-  values.swap(out);
+  thread_local std::vector<T> scratch;
+  scratch.resize(values.size());
+  const std::int64_t n = static_cast<std::int64_t>(order.size());
+#pragma omp parallel for schedule(static) if (n > 65536)
+  for (std::int64_t k = 0; k < n; ++k) scratch[k] = values[order[k]];
+  values.swap(scratch);
 }
 }  // namespace
 

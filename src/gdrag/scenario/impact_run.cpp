@@ -231,7 +231,7 @@ BenchResult bench_impact(const ImpactSpec& spec,
   std::vector<StageReport> stages;
   std::vector<std::filesystem::path> none;
   PreparedBed bed = prepare_bed(spec, from_checkpoint, {}, quiet, stages, none);
-  if (spec.projectile) launch_projectile(bed.engine, *spec.projectile, bed.region);
+  if (spec.projectile) launch_projectile(bed.engine, spec, bed.region);
   return bench_engine(bed.engine, steps, warmup);
 }
 

@@ -68,8 +68,10 @@ std::string stop_reason_key(StopReason reason) {
   return "";
 }
 
-std::int64_t launch_projectile(dem::Engine& engine, const ProjectileSpec& projectile,
+std::int64_t launch_projectile(dem::Engine& engine, const ImpactSpec& spec,
                                const BedRegion& region) {
+  const ProjectileSpec& projectile = *spec.projectile;
+  if (spec.simulation.impact_skin) engine.set_skin(*spec.simulation.impact_skin);
   const dem::ParticleStore& p = engine.particles();
   std::int64_t id = 0;
   for (std::int64_t existing : p.id) id = std::max(id, existing + 1);
@@ -109,7 +111,7 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   ImpactOutcome out;
   out.stage.stage = "impact";
   const auto start = Clock::now();
-  const std::int64_t id = launch_projectile(engine, projectile, context.region);
+  const std::int64_t id = launch_projectile(engine, spec, context.region);
   ProjectileHandle handle(engine, id);
   out.stage.particles = engine.particles().size();
   const double dt = engine.settings().dt;

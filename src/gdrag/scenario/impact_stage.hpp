@@ -22,9 +22,9 @@ std::string stop_reason_text(StopReason reason);
 // Short names for summary.json: "rest", "floor", "time_limit".
 std::string stop_reason_key(StopReason reason);
 
-// Adds the projectile to the prepared bed, `gap` above the highest grain under it, moving with
-// v0 along its direction; returns its id.
-std::int64_t launch_projectile(dem::Engine& engine, const ProjectileSpec& projectile,
+// Adds the spec's projectile to the prepared bed, `gap` above the highest grain under it,
+// moving with v0 along its direction (and sets the impact's skin, if any); returns its id.
+std::int64_t launch_projectile(dem::Engine& engine, const ImpactSpec& spec,
                                const BedRegion& region);
 
 struct ImpactOutcome {

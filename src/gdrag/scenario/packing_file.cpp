@@ -1,6 +1,12 @@
 #include "gdrag/scenario/packing_file.hpp"
 
+#include <algorithm>
+#include <numeric>
+
+#include <fmt/format.h>
+
 #include "gdrag/core/error.hpp"
+#include "gdrag/io/atomic_file.hpp"
 #include "gdrag/io/csv.hpp"
 
 namespace gdrag::scenario {
@@ -28,6 +34,25 @@ void read_packing_csv(const std::filesystem::path& file, dem::MaterialId materia
     particles.add(position, velocity, Vec3::Zero(), radius, density, material,
                   first_id + static_cast<std::int64_t>(row));
   }
+}
+
+void write_packing_csv(const std::filesystem::path& file, const dem::ParticleStore& particles) {
+  std::vector<std::size_t> order(particles.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return particles.id[a] < particles.id[b]; });
+  io::AtomicOutputFile out(file);
+  out.stream() << "x,y,z,radius,vx,vy,vz\n";
+  fmt::memory_buffer line;
+  for (std::size_t k : order) {
+    const Vec3& x = particles.position[k];
+    const Vec3& v = particles.velocity[k];
+    line.clear();
+    fmt::format_to(std::back_inserter(line), "{},{},{},{},{},{},{}\n", x.x(), x.y(), x.z(),
+                   particles.radius[k], v.x(), v.y(), v.z());
+    out.stream().write(line.data(), static_cast<std::streamsize>(line.size()));
+  }
+  out.commit();
 }
 
 }  // namespace gdrag::scenario

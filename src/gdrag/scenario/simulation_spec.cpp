@@ -253,6 +253,10 @@ SimulationSpec read_engine_setup(const io::ConfigDocument& document,
     spec.engine.large_ratio = neighbor->number_or("large_ratio", spec.engine.large_ratio);
     spec.engine.sort_particles = neighbor->boolean_or("sort", true);
     if (spec.engine.skin < 0) neighbor->fail_at("skin", "must be >= 0 (0: automatic)");
+    if (neighbor->has("impact_skin")) {
+      spec.impact_skin = neighbor->number("impact_skin");
+      if (!(*spec.impact_skin > 0)) neighbor->fail_at("impact_skin", "must be > 0 (m)");
+    }
     if (!(spec.engine.large_ratio >= 1)) neighbor->fail_at("large_ratio", "must be >= 1");
   }
   return spec;
