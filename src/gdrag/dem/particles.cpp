@@ -36,10 +36,12 @@ namespace {
 // at every neighbour-list build, and fresh buffers of that size would be new pages each time.
 template <class T>
 void apply(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
-  thread_local std::vector<T> scratch;
+  thread_local std::vector<T> kept;
+  // The calling thread's buffer: inside the parallel loop, `kept` would name each thread's own.
+  std::vector<T>& scratch = kept;
   scratch.resize(values.size());
   const std::int64_t n = static_cast<std::int64_t>(order.size());
-#pragma omp parallel for schedule(static) if (n > 65536)
+#pragma omp parallel for schedule(static) if (n > kParallelPermute)
   for (std::int64_t k = 0; k < n; ++k) scratch[k] = values[order[k]];
   values.swap(scratch);
 }

@@ -8,6 +8,9 @@
 
 namespace gdrag::dem {
 
+// Above this many particles, permute() runs on all threads.
+inline constexpr std::int64_t kParallelPermute = 65536;
+
 struct ParticleStore {
   std::vector<Vec3> position, velocity, angular_velocity, force, torque;
   std::vector<double> radius, mass, inv_mass, inv_inertia;
