@@ -91,6 +91,21 @@ BENCHMARK(BM_EngineStepDenseBed)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// The same at the paper's size (74³ = 405,224 grains): the pair data no longer fits in cache.
+void BM_EngineStepPaperSizeBed(benchmark::State& state) {
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  Engine engine = dense_bed(74);
+  for (auto _ : state) engine.step();
+  state.SetItemsProcessed(state.iterations() *
+                          static_cast<std::int64_t>(engine.particles().size()));
+}
+BENCHMARK(BM_EngineStepPaperSizeBed)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->MinTime(3.0)
+    ->Unit(benchmark::kMillisecond);
+
 // The neighbour-list build (binning, sorting, the full list with history carried over).
 void BM_NeighborListBuild(benchmark::State& state) {
   omp_set_num_threads(static_cast<int>(state.range(0)));

@@ -26,11 +26,6 @@ std::uint32_t find_sorted(const std::vector<std::uint32_t>& partners, std::uint3
   return static_cast<std::uint32_t>(it - partners.begin());
 }
 
-// The same contact seen from the other particle: every displacement changes sign.
-ContactHistory reversed(const ContactHistory& h) {
-  return {-h.shear, -h.rolling};
-}
-
 }  // namespace
 
 Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable materials,
@@ -347,7 +342,9 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   const std::size_t total = pairs_.row_start[small];
   // Sized without clearing: every element is written below.
   pairs_.partner.resize(total);
-  pairs_.history.resize(total);
+  const bool epsd = settings_.rolling == RollingModel::epsd;
+  pairs_.shear.resize(total);
+  pairs_.rolling.resize(epsd ? total : 0);
   pairs_.force.resize(total);
   pairs_.partner_torque.resize(total);
   pairs_.overlap.resize(total);
@@ -359,7 +356,8 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
               pairs_.partner.begin() + pairs_.row_start[begin]);
     for (std::uint32_t i = begin; i < end; ++i)
       for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
-        pairs_.history[q] = ContactHistory{};
+        pairs_.shear[q].setZero();
+        if (epsd) pairs_.rolling[q].setZero();
         pairs_.force[q].setZero();
         pairs_.partner_torque[q].setZero();
         pairs_.overlap[q] = 0.0;
@@ -372,7 +370,10 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
         const std::uint32_t found = find_sorted(old.partner, old.row_start[owner],
                                                 old.row_start[owner + 1], std::max(a, c));
         if (found == kNone) continue;
-        pairs_.history[q] = a < c ? old.history[found] : reversed(old.history[found]);
+        // Seen from the other grain, every displacement changes sign.
+        const double sign = a < c ? 1.0 : -1.0;
+        pairs_.shear[q] = sign * old.shear[found];
+        if (epsd) pairs_.rolling[q] = sign * old.rolling[found];
         // The overlap comes along as the marker of a contact (see grain_pair_forces).
         pairs_.overlap[q] = old.overlap[found];
       }
@@ -555,7 +556,8 @@ void Engine::grain_pair_forces(bool advance_springs) {
           // A pair that was apart already holds zeros (overlap 0 ⇒ no history, no force):
           // most pairs in the list are apart, and not writing them saves memory traffic.
           if (pl.overlap[k] != 0) {
-            pl.history[k] = ContactHistory{};
+            pl.shear[k].setZero();
+            if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
             pl.force[k].setZero();
             pl.partner_torque[k].setZero();
             pl.overlap[k] = 0;
@@ -563,8 +565,12 @@ void Engine::grain_pair_forces(bool advance_springs) {
           continue;
         }
         const ContactGeometry g = pair_geometry(i, j, d / dist, reach - dist);
+        ContactHistory history{pl.shear[k], Vec3::Zero()};
+        if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
         const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
-                                                       pl.history[k], advance_springs);
+                                                       history, advance_springs);
+        pl.shear[k] = history.shear;
+        if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
         f += c.force;
         t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
         pl.force[k] = c.force;
@@ -814,7 +820,7 @@ EnergyReport Engine::energy() const {
       if (overlap <= 0) continue;
       const double r_eff = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
       e.elastic += spring(materials_.pair(p_.material[i], p_.material[j]), r_eff, overlap,
-                          pairs_.history[k]);
+                          ContactHistory{pairs_.shear[k], Vec3::Zero()});
     }
   for (const LargeList& list : large_lists_)
     for (std::size_t q = 0; q < list.partner.size(); ++q) {

@@ -111,7 +111,9 @@ class Engine {
  private:
   struct PairList {  // half list in compressed rows: pairs (i, partner[k]) for k in row i
     std::vector<std::uint32_t> row_start, partner;
-    std::vector<ContactHistory> history;
+    // Contact history, split so that a step streams only what its law uses: the tangential
+    // springs always, the rolling springs only with EPSD rolling (else empty).
+    std::vector<Vec3> shear, rolling;
     std::vector<Vec3> force, partner_torque;  // per pair, from the last evaluation
     std::vector<double> overlap;
     std::vector<std::uint32_t> reverse_start, reverse_pair;  // pairs where a particle is partner

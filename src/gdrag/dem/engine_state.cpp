@@ -10,7 +10,7 @@ namespace gdrag::dem {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'E', 'N', 'G', '1'};
-constexpr std::uint32_t kLayoutVersion = 1;
+constexpr std::uint32_t kLayoutVersion = 2;  // 2: pair history split in shear, rolling
 // No vector in a state holds more elements than this; a larger count means damaged data.
 constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 34;
 
@@ -125,7 +125,8 @@ void Engine::save(std::ostream& out) const {
   w.vector(grid_order_);
   w.vector(pairs_.row_start);
   w.vector(pairs_.partner);
-  w.vector(pairs_.history);
+  w.vector(pairs_.shear);
+  w.vector(pairs_.rolling);
   w.vector(pairs_.force);
   w.vector(pairs_.partner_torque);
   w.vector(pairs_.overlap);
@@ -232,7 +233,8 @@ Engine Engine::load(std::istream& in) {
   PairList& pl = e.pairs_;
   pl.row_start = r.vector<std::uint32_t>();
   pl.partner = r.vector<std::uint32_t>();
-  pl.history = r.vector<ContactHistory>();
+  pl.shear = r.vector<Vec3>();
+  pl.rolling = r.vector<Vec3>();
   pl.force = r.vector<Vec3>();
   pl.partner_torque = r.vector<Vec3>();
   pl.overlap = r.vector<double>();
@@ -241,8 +243,10 @@ Engine Engine::load(std::istream& in) {
   const std::size_t total = pl.partner.size();
   require(pl.row_start.size() == e.small_count_ + 1 && pl.row_start.back() == total &&
               pl.reverse_start.size() == e.small_count_ + 1 && pl.reverse_pair.size() == total &&
-              pl.history.size() == total && pl.force.size() == total &&
-              pl.partner_torque.size() == total && pl.overlap.size() == total,
+              pl.shear.size() == total &&
+              pl.rolling.size() == (e.settings_.rolling == RollingModel::epsd ? total : 0) &&
+              pl.force.size() == total && pl.partner_torque.size() == total &&
+              pl.overlap.size() == total,
           "pair list");
   for (std::size_t i = 0; i < e.small_count_; ++i)
     require(pl.row_start[i] <= pl.row_start[i + 1], "pair rows");
