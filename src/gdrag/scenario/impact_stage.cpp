@@ -138,7 +138,22 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
     write_frame();
   }
 
-  progress.begin("impact", spec.simulation.duration, engine.particles().size());
+  // The line tells the projectile's depth and speed, and when it would reach the floor's stop
+  // at its present speed (an early guess: drag slows it further).
+  auto status = [&]() {
+    const std::size_t k = handle.index();
+    const dem::ParticleStore& p = engine.particles();
+    StageStatus s;
+    const double depth = context.bed.surface_z - (p.position[k].z() - r);
+    s.note = fmt::format("depth {:.4f} m, {:.3f} m/s", depth, p.velocity[k].norm());
+    const double down = -p.velocity[k].z();
+    if (spec.floor_z && down > 0) {
+      const double left = p.position[k].z() - r - (*spec.floor_z + projectile.diameter / 2);
+      s.expected_end = engine.time() - t0 + std::max(left, 0.0) / down;
+    }
+    return s;
+  };
+  progress.begin("impact", spec.simulation.duration, engine.particles().size(), status);
   std::optional<double> rest_since;
   bool touched = false;
   std::uint64_t n = 0;

@@ -31,8 +31,10 @@ Progress::Mode Progress::detect() {
 
 Progress::Progress(Mode mode, std::FILE* out) : mode_(mode), out_(out) {}
 
-void Progress::begin(const std::string& stage, double time_limit, std::size_t particles) {
+void Progress::begin(const std::string& stage, double time_limit, std::size_t particles,
+                     std::function<StageStatus()> status) {
   stage_ = stage;
+  status_ = std::move(status);
   time_limit_ = time_limit;
   particles_ = particles;
   started_ = last_shown_ = Clock::now();
@@ -50,9 +52,16 @@ std::string Progress::line(double stage_time, std::uint64_t steps) const {
       mode_ == Mode::terminal
           ? fmt::format("[{}{}] ", std::string(filled, '#'), std::string(kBarWidth - filled, '.'))
           : "";
-  return fmt::format("{:<8} {}{:3.0f}%  t = {:.4g} / {:.4g} s  ETA <= {}  {:.3g} particle-steps/s",
-                     stage_, bar, 100 * fraction, stage_time, time_limit_, duration_text(eta),
-                     rate);
+  std::string text =
+      fmt::format("{:<8} {}{:3.0f}%  t = {:.4g} / {:.4g} s  ETA <= {}  {:.3g} particle-steps/s",
+                  stage_, bar, 100 * fraction, stage_time, time_limit_, duration_text(eta), rate);
+  if (!status_) return text;
+  const StageStatus status = status_();
+  if (!status.note.empty()) text += "  " + status.note;
+  if (status.expected_end && stage_time > 0 && *status.expected_end < time_limit_)
+    text += fmt::format(", end in ~{} at this pace",
+                        duration_text((*status.expected_end - stage_time) * wall / stage_time));
+  return text;
 }
 
 void Progress::update(double stage_time, std::uint64_t steps) {
@@ -71,6 +80,7 @@ void Progress::update(double stage_time, std::uint64_t steps) {
 }
 
 void Progress::end(const std::string& note) {
+  status_ = {};  // it may refer to the stage's locals
   if (mode_ == Mode::off) return;
   const double wall = std::chrono::duration<double>(Clock::now() - started_).count();
   fmt::print(out_, "{}{:<8} done in {} wall: {}\n", mode_ == Mode::terminal ? "\r\x1b[K" : "",

@@ -5,9 +5,18 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <string>
 
 namespace gdrag::scenario {
+
+// What a stage can say about itself when its line is drawn: a note (the projectile's depth and
+// speed) and the simulated time at which it expects to end, if sooner than its limit.
+struct StageStatus {
+  std::string note;
+  std::optional<double> expected_end;
+};
 
 class Progress {
  public:
@@ -17,7 +26,9 @@ class Progress {
   explicit Progress(Mode mode, std::FILE* out = stderr);
 
   // A new stage that ends at `time_limit` simulated seconds at the latest.
-  void begin(const std::string& stage, double time_limit, std::size_t particles);
+  // `status`, if given, is asked only when a line is drawn.
+  void begin(const std::string& stage, double time_limit, std::size_t particles,
+             std::function<StageStatus()> status = {});
   // `stage_time` simulated seconds and `steps` steps into the stage; cheap when nothing is due.
   void update(double stage_time, std::uint64_t steps);
   // Ends the stage with a short note (why it ended).
@@ -32,6 +43,7 @@ class Progress {
   std::string stage_;
   double time_limit_ = 0.0;
   std::size_t particles_ = 0;
+  std::function<StageStatus()> status_;
   Clock::time_point started_, last_shown_;
   double last_time_ = 0.0;
   std::uint64_t last_steps_ = 0;
