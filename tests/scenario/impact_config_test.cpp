@@ -5,9 +5,9 @@
 #include "gdrag/core/error.hpp"
 
 #include "gdrag/io/json_file.hpp"
+#include "gdrag/scenario/checkpoint.hpp"
 #include "gdrag/scenario/impact_spec.hpp"
 #include "gdrag/scenario/packing_file.hpp"
-#include "gdrag/scenario/checkpoint.hpp"
 #include "scenario/impact_test_support.hpp"
 #include "support/test_support.hpp"
 
@@ -119,8 +119,8 @@ TEST(ImpactConfig, GdragRunWritesTheOutputsAndGdragBenchTimesTheImpact) {
 TEST(ImpactConfig, GdragPackingExportsACheckpointThatABedReadsBackExactly) {
   test::TempDir dir;
   const std::filesystem::path checkpoint = test::shared_bed().path("relaxed.gdck");
-  const auto r = test::run_gdrag(fmt::format("packing {} --out {}", checkpoint.string(),
-                                             (dir / "bed.csv").string()));
+  const auto r = test::run_gdrag(
+      fmt::format("packing {} --out {}", checkpoint.string(), (dir / "bed.csv").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("600 particles"));
   const dem::Engine engine = read_checkpoint(checkpoint).engine;
@@ -133,8 +133,8 @@ TEST(ImpactConfig, GdragPackingExportsACheckpointThatABedReadsBackExactly) {
     EXPECT_EQ(back.velocity[id], engine.particles().velocity[k]) << id;
     EXPECT_EQ(back.radius[id], engine.particles().radius[k]) << id;
   }
-  const auto bad = test::run_gdrag(fmt::format("packing {} --out {}", (dir / "none.gdck").string(),
-                                               (dir / "x.csv").string()));
+  const auto bad = test::run_gdrag(
+      fmt::format("packing {} --out {}", (dir / "none.gdck").string(), (dir / "x.csv").string()));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("none.gdck"));
   EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
