@@ -16,6 +16,23 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::int64_t kParallelMinimum = 2048;
 
+// Threads for a loop over `items` grains: all of them, or one below kParallelMinimum.
+int threads_for(std::int64_t items) {
+  return items > kParallelMinimum ? std::max(1, omp_get_max_threads()) : 1;
+}
+
+// Runs body(b) for b in [0, blocks), one block per thread (a team smaller than asked for takes
+// the remaining blocks in turn), so that a block's memory stays with one core.
+template <class Body>
+void for_each_block(int blocks, Body&& body) {
+  if (blocks <= 1) {
+    if (blocks == 1) body(0);
+    return;
+  }
+#pragma omp parallel num_threads(blocks)
+  for (int b = omp_get_thread_num(); b < blocks; b += omp_get_num_threads()) body(b);
+}
+
 // Index of `partner` in the sorted range [first, last) of `partners`, or kNone.
 std::uint32_t find_sorted(const std::vector<std::uint32_t>& partners, std::uint32_t first,
                           std::uint32_t last, std::uint32_t partner) {
@@ -185,7 +202,7 @@ void Engine::kick() {
 }
 
 void Engine::split_grains_for_threads() {
-  const int threads = small_count_ > kParallelMinimum ? std::max(1, omp_get_max_threads()) : 1;
+  const int threads = threads_for(small_count_);
   thread_split_.assign(threads + 1, small_count_);
   thread_split_[0] = 0;
   // The work that comes before grain i: the pairs in its row and the partner shares it gathers
@@ -211,18 +228,9 @@ void Engine::split_grains_for_threads() {
 
 template <class Body>
 void Engine::for_grain_ranges(Body&& body) {
-  const int threads = small_count_ > kParallelMinimum ? std::max(1, omp_get_max_threads()) : 1;
+  const int threads = threads_for(small_count_);
   if (thread_split_.size() != static_cast<std::size_t>(threads) + 1) split_grains_for_threads();
-  if (threads == 1) {
-    body(std::uint32_t{0}, small_count_);
-    return;
-  }
-#pragma omp parallel num_threads(threads)
-  {
-    // A team smaller than asked for takes the remaining ranges in turn.
-    for (int r = omp_get_thread_num(); r < threads; r += omp_get_num_threads())
-      body(thread_split_[r], thread_split_[r + 1]);
-  }
+  for_each_block(threads, [&](int r) { body(thread_split_[r], thread_split_[r + 1]); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -320,15 +328,14 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   };
   // One search: each block of rows collects its partners in its own buffer (rows sorted), and
   // the blocks are then laid end to end. The list is the same for any number of blocks.
-  const int blocks = small > kParallelMinimum ? std::max(1, omp_get_max_threads()) : 1;
+  const int blocks = threads_for(small);
   search_buffers_.resize(blocks);
   pairs_.row_start.resize(small + 1);
   pairs_.row_start[0] = 0;
   auto block_begin = [&](int b) {
     return static_cast<std::uint32_t>(static_cast<std::uint64_t>(small) * b / blocks);
   };
-#pragma omp parallel num_threads(blocks) if (blocks > 1)
-  for (int b = omp_get_thread_num(); b < blocks; b += omp_get_num_threads()) {
+  for_each_block(blocks, [&](int b) {
     std::vector<std::uint32_t>& found = search_buffers_[b];
     found.clear();
     for (std::uint32_t i = block_begin(b); i < block_begin(b + 1); ++i) {
@@ -337,7 +344,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
       std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
       pairs_.row_start[i + 1] = static_cast<std::uint32_t>(found.size() - first);
     }
-  }
+  });
   for (std::uint32_t i = 0; i < small; ++i) pairs_.row_start[i + 1] += pairs_.row_start[i];
   const std::size_t total = pairs_.row_start[small];
   // Sized without clearing: every element is written below.
@@ -349,8 +356,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   pairs_.partner_torque.resize(total);
   pairs_.overlap.resize(total);
   const bool has_old = !old.partner.empty();
-#pragma omp parallel num_threads(blocks) if (blocks > 1)
-  for (int b = omp_get_thread_num(); b < blocks; b += omp_get_num_threads()) {
+  for_each_block(blocks, [&](int b) {
     const std::uint32_t begin = block_begin(b), end = block_begin(b + 1);
     std::copy(search_buffers_[b].begin(), search_buffers_[b].end(),
               pairs_.partner.begin() + pairs_.row_start[begin]);
@@ -377,7 +383,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
         // The overlap comes along as the marker of a contact (see grain_pair_forces).
         pairs_.overlap[q] = old.overlap[found];
       }
-  }
+  });
   // Reverse index: for each grain, the pairs in which it is the partner, in pair order.
   pairs_.reverse_start.assign(small + 1, 0);
   for (std::uint32_t j : pairs_.partner) ++pairs_.reverse_start[j + 1];
