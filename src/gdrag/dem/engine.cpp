@@ -79,13 +79,20 @@ Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable m
   }
   wall_lists_.resize(walls_.size());
   pairs_.row_start.assign(small_count_ + 1, 0);
-  pairs_.reverse_start.assign(small_count_ + 1, 0);
+  awake_.assign(small_count_, 1);
+  touched_.assign(small_count_, 0);
 }
 
 std::size_t Engine::index_of(std::int64_t id) const {
   for (std::size_t k = 0; k < p_.size(); ++k)
     if (p_.id[k] == id) return k;
   fail("no particle with id {}", id);
+}
+
+void Engine::set_gravity(const Vec3& gravity) {
+  settings_.gravity = gravity;
+  // A resting grain's force holds the old gravity: it must take the next step.
+  std::fill(awake_.begin(), awake_.end(), 1);
 }
 
 void Engine::set_time_step(double dt) {
@@ -131,9 +138,20 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, const Vec3& omega
 // Forces of the current state. As in LAMMPS' setup, the contact springs are not advanced: no
 // time passes here.
 void Engine::initialize() {
+  std::fill(awake_.begin(), awake_.end(), 1);
+  std::fill(touched_.begin(), touched_.end(), 0);
   rebuild();
+  reset_forces();
   compute_forces(false);
+  std::fill(touched_.begin(), touched_.end(), 0);
   initialized_ = true;
+}
+
+void Engine::reset_forces() {
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    p_.force[k] = p_.mass[k] * settings_.gravity;
+    p_.torque[k].setZero();
+  }
 }
 
 void Engine::run(std::uint64_t steps) {
@@ -151,6 +169,11 @@ void Engine::step() {
     const std::vector<std::uint32_t> none;
     for (LargeList& list : large_lists_)
       if (large_list_stale(list)) refresh_large_list(list, none);
+    // Moving grains wake resting ones between rebuilds: share the work anew now and then.
+    constexpr std::uint64_t kBalanceInterval = 16;
+    if (steps_ - balanced_at_step_ >= kBalanceInterval ||
+        phase_split_[0].size() != static_cast<std::size_t>(threads_for(small_count_)) + 1)
+      balance_threads();
   }
   compute_forces();
   kick();
@@ -161,22 +184,25 @@ void Engine::step() {
 void Engine::kick_and_drift() {
   const double dt = settings_.dt;
   const double half = 0.5 * dt;
+  const Vec3 gravity = settings_.gravity;
+  // Uses the force and then sets it back to gravity alone, ready for the contacts to add to.
   auto advance = [&](std::size_t k) {
     p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
     p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
     p_.position[k] += dt * p_.velocity[k];
+    p_.force[k] = p_.mass[k] * gravity;
+    p_.torque[k].setZero();
   };
-  double drift2 = 0.0;
-  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
-    double farthest = 0.0;
+  std::vector<double> farthest(threads_for(small_count_), 0.0);  // squared, per thread
+  for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
+    double& far = farthest[thread];
     for (std::uint32_t k = begin; k < end; ++k) {
+      if (!awake_[k]) continue;  // at rest, no force: nothing changes (its force is gravity, 0)
       advance(k);
-      farthest = std::max(farthest, (p_.position[k] - position_at_build_[k]).squaredNorm());
+      far = std::max(far, (p_.position[k] - position_at_build_[k]).squaredNorm());
     }
-#pragma omp critical(gdrag_grain_drift)
-    drift2 = std::max(drift2, farthest);
   });
-  grain_drift_ = std::sqrt(drift2);
+  grain_drift_ = std::sqrt(*std::max_element(farthest.begin(), farthest.end()));
   // Large particles; their orientation follows q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
   for (std::size_t k = small_count_; k < p_.size(); ++k) {
     advance(k);
@@ -195,26 +221,39 @@ void Engine::kick() {
     p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
     p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
   };
-  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
-    for (std::uint32_t k = begin; k < end; ++k) kick_one(k);
+  const bool skip_resting = settings_.skip_resting;
+  for_grain_blocks([&](int, std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t k = begin; k < end; ++k) {
+      if (!awake_[k] && !touched_[k]) continue;
+      kick_one(k);
+      // At rest and free of contacts, a grain's next step changes nothing: skip it until touched.
+      awake_[k] = !skip_resting || touched_[k] || p_.velocity[k] != Vec3::Zero() ||
+                  p_.angular_velocity[k] != Vec3::Zero();
+      touched_[k] = 0;
+    }
   });
   for (std::size_t k = small_count_; k < p_.size(); ++k) kick_one(k);
 }
 
-void Engine::split_grains_for_threads() {
-  const int threads = threads_for(small_count_);
-  thread_split_.assign(threads + 1, small_count_);
-  thread_split_[0] = 0;
-  // The work that comes before grain i: the pairs in its row and the partner shares it gathers
-  // (both prefix sums already), and a few units for its own update.
+void Engine::split_force_blocks() {
+  // About this many grains per block: enough blocks to share among threads and to follow where
+  // the work is, few enough that a block's pairs rarely force a longer next block.
+  constexpr std::uint32_t kGrainsPerBlock = 1024;
+  constexpr std::uint32_t kMostBlocks = 256;
+  const std::uint32_t small = small_count_;
+  const std::vector<std::uint32_t>& row_start = pairs_.row_start;
+  block_start_.assign(1, 0);
+  const std::uint32_t wanted = std::clamp<std::uint32_t>(small / kGrainsPerBlock, 1, kMostBlocks);
   auto work_before = [&](std::uint32_t i) {
-    return static_cast<double>(pairs_.row_start[i]) + static_cast<double>(pairs_.reverse_start[i]) +
-           4.0 * i;
+    return static_cast<std::uint64_t>(row_start[i]) + 4 * static_cast<std::uint64_t>(i);
   };
-  const double total = work_before(small_count_);
-  for (int t = 1; t < threads; ++t) {
-    const double target = total * t / threads;
-    std::uint32_t lo = thread_split_[t - 1], hi = small_count_;
+  const std::uint64_t total = work_before(small);
+  std::uint32_t begin = 0;
+  std::uint32_t reach = 0;  // one past the last partner of the rows so far
+  for (std::uint32_t b = 1; begin < small; ++b) {
+    // The end that gives equal work, or later: the block before must not reach past this one.
+    std::uint32_t lo = begin + 1, hi = small;
+    const std::uint64_t target = total * std::min(b, wanted) / wanted;
     while (lo < hi) {
       const std::uint32_t mid = lo + (hi - lo) / 2;
       if (work_before(mid) < target)
@@ -222,15 +261,69 @@ void Engine::split_grains_for_threads() {
       else
         hi = mid;
     }
-    thread_split_[t] = lo;
+    const std::uint32_t end = std::max(lo, reach);
+    for (std::uint32_t i = begin; i < end; ++i)
+      if (row_start[i + 1] > row_start[i])
+        reach = std::max(reach, pairs_.partner[row_start[i + 1] - 1] + 1);
+    block_start_.push_back(end);
+    begin = end;
+  }
+}
+
+void Engine::balance_threads() {
+  balanced_at_step_ = steps_;
+  const std::uint32_t small = small_count_;
+  const int threads = threads_for(small);
+  // A moving grain costs its update and its pairs; a resting one a glance at its partners.
+  std::vector<std::uint64_t> work_before(small + 1, 0);
+  for (std::uint32_t i = 0; i < small; ++i) {
+    const std::uint64_t pairs = pairs_.row_start[i + 1] - pairs_.row_start[i];
+    work_before[i + 1] = work_before[i] + (awake_[i] ? 16 + 4 * pairs : 1 + pairs / 4);
+  }
+  // Cuts a sorted sequence of `count` cumulative works at equal shares; returns count + 1 bounds.
+  auto cut = [&](std::uint32_t count, auto&& cumulative) {
+    std::vector<std::uint32_t> bounds(threads + 1, count);
+    bounds[0] = 0;
+    const std::uint64_t total = cumulative(count);
+    for (int t = 1; t < threads; ++t) {
+      const std::uint64_t target = total * t / threads;
+      std::uint32_t lo = bounds[t - 1], hi = count;
+      while (lo < hi) {
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        if (cumulative(mid) < target)
+          lo = mid + 1;
+        else
+          hi = mid;
+      }
+      bounds[t] = lo;
+    }
+    return bounds;
+  };
+  const std::uint32_t blocks = static_cast<std::uint32_t>(block_start_.size() - 1);
+  for (std::uint32_t parity = 0; parity < 2; ++parity) {
+    // The work of the first q blocks of this parity (blocks parity, parity + 2, …).
+    const std::uint32_t count = (blocks + 1 - parity) / 2;
+    std::vector<std::uint64_t> cumulative(count + 1, 0);
+    for (std::uint32_t q = 0; q < count; ++q) {
+      const std::uint32_t b = 2 * q + parity;
+      cumulative[q + 1] =
+          cumulative[q] + work_before[block_start_[b + 1]] - work_before[block_start_[b]];
+    }
+    phase_split_[parity] = cut(count, [&](std::uint32_t q) { return cumulative[q]; });
   }
 }
 
 template <class Body>
-void Engine::for_grain_ranges(Body&& body) {
+void Engine::for_grain_blocks(Body&& body) {
   const int threads = threads_for(small_count_);
-  if (thread_split_.size() != static_cast<std::size_t>(threads) + 1) split_grains_for_threads();
-  for_each_block(threads, [&](int r) { body(thread_split_[r], thread_split_[r + 1]); });
+  if (phase_split_[0].size() != static_cast<std::size_t>(threads) + 1) balance_threads();
+  for_each_block(threads, [&](int t) {
+    for (std::uint32_t parity = 0; parity < 2; ++parity)
+      for (std::uint32_t q = phase_split_[parity][t]; q < phase_split_[parity][t + 1]; ++q) {
+        const std::uint32_t b = 2 * q + parity;
+        body(t, block_start_[b], block_start_[b + 1]);
+      }
+  });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -283,6 +376,9 @@ void Engine::rebuild() {
   std::vector<std::uint32_t> order = bin_grains();
   if (settings_.sort_particles) {
     p_.permute(order);
+    std::vector<std::uint8_t> awake(small_count_);
+    for (std::uint32_t k = 0; k < small_count_; ++k) awake[k] = awake_[order[k]];
+    awake_ = std::move(awake);
     grid_order_.resize(small_count_);
     std::iota(grid_order_.begin(), grid_order_.end(), 0u);
   } else {
@@ -298,7 +394,8 @@ void Engine::rebuild() {
   build_wall_lists(order);
   for (LargeList& list : large_lists_) refresh_large_list(list, order);
   stats_.pairs = pairs_.partner.size();
-  split_grains_for_threads();
+  split_force_blocks();
+  balance_threads();
 }
 
 void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, const PairList& old) {
@@ -353,7 +450,6 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   pairs_.shear.resize(total);
   pairs_.rolling.resize(epsd ? total : 0);
   pairs_.force.resize(total);
-  pairs_.partner_torque.resize(total);
   pairs_.overlap.resize(total);
   const bool has_old = !old.partner.empty();
   for_each_block(blocks, [&](int b) {
@@ -365,7 +461,6 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
         pairs_.shear[q].setZero();
         if (epsd) pairs_.rolling[q].setZero();
         pairs_.force[q].setZero();
-        pairs_.partner_torque[q].setZero();
         pairs_.overlap[q] = 0.0;
         if (!has_old) continue;
         // Carry the contact history over: the pair was stored under the lower old index.
@@ -384,14 +479,6 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
         pairs_.overlap[q] = old.overlap[found];
       }
   });
-  // Reverse index: for each grain, the pairs in which it is the partner, in pair order.
-  pairs_.reverse_start.assign(small + 1, 0);
-  for (std::uint32_t j : pairs_.partner) ++pairs_.reverse_start[j + 1];
-  for (std::uint32_t i = 0; i < small; ++i) pairs_.reverse_start[i + 1] += pairs_.reverse_start[i];
-  pairs_.reverse_pair.resize(total);
-  reverse_fill_.assign(pairs_.reverse_start.begin(), pairs_.reverse_start.end() - 1);
-  for (std::uint32_t k = 0; k < total; ++k)
-    pairs_.reverse_pair[reverse_fill_[pairs_.partner[k]]++] = k;
 }
 
 void Engine::build_wall_lists(const std::vector<std::uint32_t>& old_of_new) {
@@ -529,86 +616,90 @@ void Engine::compute_forces(bool advance_springs) {
   }
 }
 
-// The force passes in order: grain pairs, their partners' shares, walls, large particles.
+// The force passes in order: grain pairs, walls, large particles. Each adds to the forces and
+// torques that the step's drift has set back to gravity alone.
 template <RollingModel kRolling>
 void Engine::compute_forces_with(bool advance_springs) {
   grain_pair_forces<kRolling>(advance_springs);
-  gather_partner_forces();
   wall_forces<kRolling>(advance_springs);
   large_forces<kRolling>(advance_springs);
   large_extra_forces<kRolling>(advance_springs);
 }
 
-// Each grain's own row: its forces are summed in registers, the partners' shares are stored per
-// pair for gather_partner_forces().
+// Even blocks, then odd blocks: a block's pairs reach into itself and the next block only, so
+// the blocks of one parity never write the same grain.
 template <RollingModel kRolling>
 void Engine::grain_pair_forces(bool advance_springs) {
-  const double dt = settings_.dt;
-  PairList& pl = pairs_;
-  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
-    for (std::uint32_t i = begin; i < end; ++i) {
-      Vec3 f = Vec3::Zero();
-      Vec3 t = Vec3::Zero();
-      const Vec3 xi = p_.position[i];
-      const double ri = p_.radius[i];
-      const MaterialId mi = p_.material[i];
-      for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-        const std::uint32_t j = pl.partner[k];
-        const Vec3 d = xi - p_.position[j];
-        const double reach = ri + p_.radius[j];
-        const double dist2 = d.squaredNorm();
-        const double dist = dist2 < reach * reach ? std::sqrt(dist2) : reach;
-        if (dist >= reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
-          // A pair that was apart already holds zeros (overlap 0 ⇒ no history, no force):
-          // most pairs in the list are apart, and not writing them saves memory traffic.
-          if (pl.overlap[k] != 0) {
-            pl.shear[k].setZero();
-            if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
-            pl.force[k].setZero();
-            pl.partner_torque[k].setZero();
-            pl.overlap[k] = 0;
-          }
-          continue;
-        }
-        const ContactGeometry g = pair_geometry(i, j, d / dist, reach - dist);
-        ContactHistory history{pl.shear[k], Vec3::Zero()};
-        if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
-        const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
-                                                       history, advance_springs);
-        pl.shear[k] = history.shear;
-        if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
-        f += c.force;
-        t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-        pl.force[k] = c.force;
-        pl.partner_torque[k] =
-            -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
-        pl.overlap[k] = g.overlap;
+  for (std::uint32_t parity = 0; parity < 2; ++parity) {
+    const std::vector<std::uint32_t>& split = phase_split_[parity];
+    for_each_block(static_cast<int>(split.size()) - 1, [&](int t) {
+      for (std::uint32_t q = split[t]; q < split[t + 1]; ++q) {
+        const std::uint32_t b = 2 * q + parity;
+        pair_rows<kRolling>(block_start_[b], block_start_[b + 1], advance_springs);
       }
-      p_.force[i] = f;
-      p_.torque[i] = t;
-    }
-  });
+    });
+  }
 }
 
-void Engine::gather_partner_forces() {
-  const Vec3 gravity = settings_.gravity;
-  const PairList& pl = pairs_;
-  for_grain_ranges([&](std::uint32_t begin, std::uint32_t end) {
-    for (std::uint32_t j = begin; j < end; ++j) {
-      Vec3 f = p_.force[j];
-      Vec3 t = p_.torque[j];
-      for (std::uint32_t m = pl.reverse_start[j]; m < pl.reverse_start[j + 1]; ++m) {
-        const std::uint32_t k = pl.reverse_pair[m];
-        f -= pl.force[k];
-        t += pl.partner_torque[k];
-      }
-      p_.force[j] = f + p_.mass[j] * gravity;
-      p_.torque[j] = t;
+// The rows of grains [begin, end): each pair's force and torques go to both of its grains.
+template <RollingModel kRolling>
+void Engine::pair_rows(std::uint32_t begin, std::uint32_t end, bool advance_springs) {
+  const double dt = settings_.dt;
+  PairList& pl = pairs_;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const std::uint32_t first = pl.row_start[i], last = pl.row_start[i + 1];
+    const bool i_awake = awake_[i] != 0;
+    if (!i_awake) {
+      // At rest and apart from everything: only a moving partner can change its pairs.
+      std::uint32_t k = first;
+      while (k < last && !awake_[pl.partner[k]]) ++k;
+      if (k == last) continue;
     }
-  });
-  for (std::size_t k = small_count_; k < p_.size(); ++k) {
-    p_.force[k] = p_.mass[k] * gravity;
-    p_.torque[k].setZero();
+    Vec3 f = Vec3::Zero();
+    Vec3 t = Vec3::Zero();
+    bool touching = false;
+    const Vec3 xi = p_.position[i];
+    const double ri = p_.radius[i];
+    const MaterialId mi = p_.material[i];
+    for (std::uint32_t k = first; k < last; ++k) {
+      const std::uint32_t j = pl.partner[k];
+      if (!i_awake && !awake_[j]) continue;  // both at rest: still apart
+      const Vec3 d = xi - p_.position[j];
+      const double reach = ri + p_.radius[j];
+      const double dist2 = d.squaredNorm();
+      const double dist = dist2 < reach * reach ? std::sqrt(dist2) : reach;
+      if (dist >= reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
+        // A pair that was apart already holds zeros (overlap 0 ⇒ no history, no force):
+        // most pairs in the list are apart, and not writing them saves memory traffic.
+        if (pl.overlap[k] != 0) {
+          pl.shear[k].setZero();
+          if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
+          pl.force[k].setZero();
+          pl.overlap[k] = 0;
+        }
+        continue;
+      }
+      const ContactGeometry g = pair_geometry(i, j, d / dist, reach - dist);
+      ContactHistory history{pl.shear[k], Vec3::Zero()};
+      if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
+      const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
+                                                     history, advance_springs);
+      pl.shear[k] = history.shear;
+      if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
+      pl.force[k] = c.force;
+      pl.overlap[k] = g.overlap;
+      f += c.force;
+      t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
+      p_.force[j] -= c.force;
+      p_.torque[j] -= (p_.radius[j] - 0.5 * g.overlap) * c.lever_torque + c.rolling_torque;
+      touched_[j] = 1;
+      touching = true;
+    }
+    if (touching) {
+      p_.force[i] += f;
+      p_.torque[i] += t;
+      touched_[i] = 1;
+    }
   }
 }
 
@@ -622,6 +713,7 @@ void Engine::wall_forces(bool advance_springs) {
 #pragma omp parallel for schedule(static, 256) if (count > kParallelMinimum)
     for (std::int64_t e = 0; e < count; ++e) {
       const std::uint32_t k = list.particle[e];
+      if (!awake_[k]) continue;  // at rest and apart from the wall since the last step
       Vec3 normal;
       const double overlap = p_.radius[k] - wall.gap(p_.position[k], normal);
       if (overlap <= 0 || p_.inv_mass[k] == 0) {
@@ -635,6 +727,7 @@ void Engine::wall_forces(bool advance_springs) {
                                                      g, dt, list.history[e], advance_springs);
       p_.force[k] += c.force;
       p_.torque[k] += c.rolling_torque - p_.radius[k] * c.lever_torque;
+      touched_[k] = 1;
       list.force[e] = c.force;
       list.overlap[e] = overlap;
     }
@@ -679,6 +772,7 @@ void Engine::large_forces(bool advance_springs) {
       p_.torque[o] += list.owner_torque[e];
       p_.force[j] -= list.force[e];
       p_.torque[j] += list.partner_torque[e];
+      touched_[j] = 1;
     }
   }
 }
@@ -803,6 +897,10 @@ std::size_t Engine::contact_count() const {
   for (const WallList& list : wall_lists_)
     for (double d : list.overlap) count += d > 0;
   return count;
+}
+
+std::size_t Engine::resting_count() const {
+  return static_cast<std::size_t>(std::count(awake_.begin(), awake_.end(), 0));
 }
 
 EnergyReport Engine::energy() const {

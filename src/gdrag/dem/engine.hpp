@@ -8,8 +8,15 @@
 // times a grain) stay out of the grid: each has its own list of nearby grains, found by querying
 // the grid and refreshed with its own skin, so the grid's cells stay small.
 //
-// Forces are evaluated per pair into per-pair buffers and then gathered per particle in a fixed
-// order, so results do not depend on the number of threads.
+// Forces: the grains are cut into force blocks, contiguous in the cell order, so that a block's
+// pairs reach no further than the next block. Even blocks run in parallel and add each pair's
+// force to both grains at once, then odd blocks do: no per-pair buffers, no gather, and a fixed
+// order of additions, so results do not depend on the number of threads.
+//
+// Resting grains: a grain without velocity, spin or contacts stays exactly where it is while
+// nothing touches it (gravity zero). Such grains are skipped until a moving grain reaches them;
+// skipping changes no bit of the result. A relaxed, quenched bed hit in microgravity is mostly
+// at rest for much of the impact.
 #include <cstdint>
 #include <iosfwd>
 #include <map>
@@ -32,6 +39,7 @@ struct EngineSettings {
   double large_ratio = 3.0;  // radius above large_ratio × the smallest radius: kept out of the grid
   RollingModel rolling = RollingModel::none;
   bool sort_particles = true;  // reorder grains by cell at each rebuild (memory locality)
+  bool skip_resting = true;    // skip grains at rest without contacts (exact; see above)
 };
 
 // One active contact, for outputs and tests. j < 0: wall number (−1 − j).
@@ -73,7 +81,8 @@ class Engine {
   const std::vector<Wall>& walls() const { return walls_; }
   const MaterialTable& materials() const { return materials_; }
   const EngineSettings& settings() const { return settings_; }
-  void set_gravity(const Vec3& gravity) { settings_.gravity = gravity; }
+  // A new gravity from the next step on; wakes every resting grain.
+  void set_gravity(const Vec3& gravity);
   // A new time step from the next step on (velocity Verlet needs nothing recomputed).
   void set_time_step(double dt);
   // A new skin for the grains' list; the list is rebuilt with it now.
@@ -96,6 +105,8 @@ class Engine {
   EnergyReport energy() const;
   Vec3 momentum() const;
   const NeighborStats& neighbor_stats() const { return stats_; }
+  // Grains skipped by the last step: at rest and free of contacts (see the top of this file).
+  std::size_t resting_count() const;
   // Force on a particle from the last force evaluation: all of it, or its contacts' share only.
   Vec3 force_on(std::size_t index) const { return p_.force[index]; }
   Vec3 contact_force_on(std::size_t index) const {
@@ -109,14 +120,13 @@ class Engine {
   static Engine load(std::istream& in);
 
  private:
-  struct PairList {  // half list in compressed rows: pairs (i, partner[k]) for k in row i
+  struct PairList {  // half list in compressed rows: pairs (i, partner[k] > i) for k in row i
     std::vector<std::uint32_t> row_start, partner;
     // Contact history, split so that a step streams only what its law uses: the tangential
     // springs always, the rolling springs only with EPSD rolling (else empty).
     std::vector<Vec3> shear, rolling;
-    std::vector<Vec3> force, partner_torque;  // per pair, from the last evaluation
-    std::vector<double> overlap;
-    std::vector<std::uint32_t> reverse_start, reverse_pair;  // pairs where a particle is partner
+    std::vector<Vec3> force;      // on i, from the last evaluation (written for contacts only)
+    std::vector<double> overlap;  // 0: apart (then shear and force are zero too)
   };
   struct LargeList {  // one large particle's nearby grains
     std::uint32_t owner = 0;
@@ -146,18 +156,25 @@ class Engine {
   void refresh_large_list(LargeList& list, const std::vector<std::uint32_t>& old_of_new);
   bool large_list_stale(const LargeList& list) const;
   double large_skin_of(std::uint32_t owner) const;
-  // Splits the grains into one contiguous range per thread with equal work (pairs, partner
-  // shares, one update each), and runs body(begin, end) on each range in parallel. Every loop
-  // over grains uses the same ranges, so a thread keeps working on data in its own core's cache.
-  void split_grains_for_threads();
+  // Cuts the grains into force blocks (see the top of this file) from the pair list.
+  void split_force_blocks();
+  // Shares the blocks among the threads: each thread gets a run of even blocks and a run of odd
+  // ones, with equal work in each parity (moving grains weigh much more than resting ones).
+  // Every loop over grains gives a thread the same blocks, so that their data stays in its
+  // core's cache. Changes no result.
+  void balance_threads();
+  // Runs body(thread, begin, end) on the grains of each thread's blocks, threads in parallel.
   template <class Body>
-  void for_grain_ranges(Body&& body);
+  void for_grain_blocks(Body&& body);
+  // Every force and torque back to its start: gravity alone.
+  void reset_forces();
   void compute_forces(bool advance_springs = true);
   template <RollingModel kRolling>
   void compute_forces_with(bool advance_springs);
   template <RollingModel kRolling>
   void grain_pair_forces(bool advance_springs);
-  void gather_partner_forces();
+  template <RollingModel kRolling>
+  void pair_rows(std::uint32_t begin, std::uint32_t end, bool advance_springs);
   template <RollingModel kRolling>
   void wall_forces(bool advance_springs);
   template <RollingModel kRolling>
@@ -191,12 +208,17 @@ class Engine {
   std::vector<std::uint32_t> grid_order_;  // grain indices by cell (identity when sorted)
 
   PairList pairs_;
-  // Buffers kept between neighbour-list builds (the previous list, the search's partners, the
-  // reverse index's fill), so that a build reuses memory instead of touching fresh pages.
+  // Buffers kept between neighbour-list builds (the previous list, the search's partners), so
+  // that a build reuses memory instead of touching fresh pages.
   PairList spare_pairs_;
   std::vector<std::vector<std::uint32_t>> search_buffers_;
-  std::vector<std::uint32_t> reverse_fill_;
-  std::vector<std::uint32_t> thread_split_;  // grains [split[t], split[t+1]) go to thread t
+  std::vector<std::uint32_t> block_start_;   // force block b: grains [start[b], start[b+1])
+  // Blocks of parity p, numbered b = 2q + p: thread t runs q in [phase_split_[p][t], …[t + 1]).
+  std::vector<std::uint32_t> phase_split_[2];
+  std::uint64_t balanced_at_step_ = 0;
+  // Per grain: moving or touching something at the last step's end (else at rest and skipped),
+  // and touched by a contact in the force evaluation under way.
+  std::vector<std::uint8_t> awake_, touched_;
   std::vector<LargeList> large_lists_;
   std::vector<WallList> wall_lists_;
   // Contacts of large particles with walls and with each other, keyed by (id, id or −1 − wall).

@@ -10,7 +10,9 @@ namespace gdrag::dem {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'E', 'N', 'G', '1'};
-constexpr std::uint32_t kLayoutVersion = 2;  // 2: pair history split in shear, rolling
+// 2: pair history split in shear, rolling; 3: no per-pair partner torques or reverse index,
+// settings gained skip_resting.
+constexpr std::uint32_t kLayoutVersion = 3;
 // No vector in a state holds more elements than this; a larger count means damaged data.
 constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 34;
 
@@ -128,10 +130,7 @@ void Engine::save(std::ostream& out) const {
   w.vector(pairs_.shear);
   w.vector(pairs_.rolling);
   w.vector(pairs_.force);
-  w.vector(pairs_.partner_torque);
   w.vector(pairs_.overlap);
-  w.vector(pairs_.reverse_start);
-  w.vector(pairs_.reverse_pair);
   w.value<std::uint64_t>(large_lists_.size());
   for (const LargeList& l : large_lists_) {
     w.value(l.owner);
@@ -236,22 +235,19 @@ Engine Engine::load(std::istream& in) {
   pl.shear = r.vector<Vec3>();
   pl.rolling = r.vector<Vec3>();
   pl.force = r.vector<Vec3>();
-  pl.partner_torque = r.vector<Vec3>();
   pl.overlap = r.vector<double>();
-  pl.reverse_start = r.vector<std::uint32_t>();
-  pl.reverse_pair = r.vector<std::uint32_t>();
   const std::size_t total = pl.partner.size();
   require(pl.row_start.size() == e.small_count_ + 1 && pl.row_start.back() == total &&
-              pl.reverse_start.size() == e.small_count_ + 1 && pl.reverse_pair.size() == total &&
               pl.shear.size() == total &&
               pl.rolling.size() == (e.settings_.rolling == RollingModel::epsd ? total : 0) &&
-              pl.force.size() == total && pl.partner_torque.size() == total &&
-              pl.overlap.size() == total,
+              pl.force.size() == total && pl.overlap.size() == total,
           "pair list");
-  for (std::size_t i = 0; i < e.small_count_; ++i)
+  for (std::size_t i = 0; i < e.small_count_; ++i) {
     require(pl.row_start[i] <= pl.row_start[i + 1], "pair rows");
-  for (std::uint32_t j : pl.partner) require(j < e.small_count_, "pair partners");
-  for (std::uint32_t k : pl.reverse_pair) require(k < total, "reverse pairs");
+    // The force blocks rely on every partner coming after its row's grain.
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
+      require(pl.partner[k] > i && pl.partner[k] < e.small_count_, "pair partners");
+  }
   const auto large_count = r.value<std::uint64_t>();
   require(large_count == n - e.small_count_, "large particles");
   for (std::uint64_t q = 0; q < large_count; ++q) {
@@ -292,6 +288,12 @@ Engine Engine::load(std::istream& in) {
     e.large_extra_history_[key] = r.value<ContactHistory>();
   }
   e.stats_ = r.value<NeighborStats>();
+  // Not saved, as they change no result: which grains rest (all are taken as moving) and how
+  // the work is shared. The force blocks follow from the pair list.
+  e.awake_.assign(e.small_count_, 1);
+  e.touched_.assign(e.small_count_, 0);
+  e.split_force_blocks();
+  e.balance_threads();
   return e;
 }
 

@@ -1,0 +1,85 @@
+// Grains at rest without contacts are skipped (EngineSettings::skip_resting): a projectile
+// enters a resting lattice at g = 0. Skipping must change no bit of the result, with one
+// thread or two.
+#include <omp.h>
+
+#include <gtest/gtest.h>
+
+#include "gdrag/dem/engine.hpp"
+
+namespace gdrag::dem {
+namespace {
+
+// 16 × 16 × 12 grains (3072, enough for every loop to run on two threads) 0.04 mm apart, and a
+// sphere eight times their size 0.05 mm above them, moving down at 1.5 m/s.
+Engine resting_lattice_hit(bool skip_resting) {
+  const Material epp{"epp", 117, 5e6, 0.3, 0.4, 0.5, 0.0};
+  const Material plastic{"plastic", 1200, 2e9, 0.35, 0.4, 0.5, 0.0};
+  const double r = 1e-3, spacing = 2.04e-3;
+  const int nx = 16, nz = 12;
+  ParticleStore p;
+  std::int64_t id = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i)
+        p.add(Vec3(i, j, k) * spacing, Vec3::Zero(), Vec3::Zero(), r, epp.density, 0, id++);
+  const double big = 8e-3;
+  const double centre = 0.5 * (nx - 1) * spacing;
+  p.add(Vec3(centre + 0.3e-3, centre, (nz - 1) * spacing + r + big + 0.05e-3), Vec3(0, 0, -1.5),
+        Vec3::Zero(), big, plastic.density, 1, id++);
+  EngineSettings settings;
+  settings.dt = 1e-6;  // a fifth of the grains' Rayleigh time
+  settings.skin = 0.2e-3;
+  settings.skip_resting = skip_resting;
+  return Engine(std::move(p), {}, MaterialTable({epp, plastic}, std::vector<PairOverride>{}),
+                settings);
+}
+
+TEST(RestingGrains, SkippingThemChangesNoBit) {
+  omp_set_num_threads(1);
+  Engine reference = resting_lattice_hit(false);
+  reference.run(3000);
+  omp_set_num_threads(2);
+  Engine skipping = resting_lattice_hit(true);
+  skipping.run(1500);
+  // Half-way the hit has set only part of the lattice moving: the rest must have been skipped.
+  const std::size_t resting = skipping.resting_count();
+  EXPECT_GT(resting, 1000u) << "the far side of the lattice should still be at rest";
+  EXPECT_LT(resting, 3000u) << "the projectile should have set grains moving";
+  EXPECT_EQ(reference.resting_count(), 0u) << "without skipping no grain is counted as resting";
+  skipping.run(1500);
+  omp_set_num_threads(omp_get_num_procs());
+
+  const ParticleStore& a = reference.particles();
+  const ParticleStore& b = skipping.particles();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a.id[k], b.id[k]);
+    ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
+  }
+  EXPECT_GT(reference.contact_count(), 10u) << "the projectile should be pushing into the lattice";
+}
+
+// A resting grain's force holds gravity from its last step: a new gravity must wake it.
+TEST(RestingGrains, NewGravityWakesThem) {
+  Engine engine = resting_lattice_hit(true);
+  engine.run(200);
+  ASSERT_GT(engine.resting_count(), 2000u);
+  engine.set_gravity(Vec3(0, 0, -9.81));
+  engine.run(10);
+  EXPECT_EQ(engine.resting_count(), 0u);
+  // The bottom layer, far from the projectile, feels gravity alone.
+  const ParticleStore& p = engine.particles();
+  int bottom = 0;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.position[k].z() < 0.5e-3) {
+      ++bottom;
+      EXPECT_LT(p.velocity[k].z(), 0.0) << "particle " << p.id[k] << " did not fall";
+    }
+  EXPECT_EQ(bottom, 16 * 16);
+}
+
+}  // namespace
+}  // namespace gdrag::dem
