@@ -154,13 +154,12 @@ void Engine::reset_forces() {
   }
 }
 
-void Engine::run(std::uint64_t steps) {
-  for (std::uint64_t s = 0; s < steps; ++s) step();
-}
-
-void Engine::step() {
-  if (!initialized_) initialize();
-  kick_and_drift();
+void Engine::advance_to_forces(bool close_grains) {
+  if (!initialized_) {
+    initialize();
+    close_grains = false;  // the forces are new; the grains' velocities are whole
+  }
+  kick_and_drift(close_grains);
   time_ += settings_.dt;
   ++steps_;
   if (2 * grain_drift_ > settings_.skin) {
@@ -172,23 +171,37 @@ void Engine::step() {
     // Moving grains wake resting ones between rebuilds: share the work anew now and then.
     constexpr std::uint64_t kBalanceInterval = 16;
     if (steps_ - balanced_at_step_ >= kBalanceInterval ||
-        phase_split_[0].size() != static_cast<std::size_t>(threads_for(small_count_)) + 1)
+        thread_blocks_.size() != static_cast<std::size_t>(threads_for(small_count_)) + 1)
       balance_threads();
   }
   compute_forces();
-  kick();
+  kick_large();
 }
 
-// First half of velocity Verlet: v(n+½) = v(n) + dt/2 a(n), x(n+1) = x(n) + dt v(n+½); keeps
-// track of how far grains have moved since the neighbour list was built.
-void Engine::kick_and_drift() {
+// Velocity Verlet's closing half kick of one particle: v(n+1) = v(n+½) + dt/2 a(n+1).
+inline void Engine::kick_one(std::size_t k) {
+  const double half = 0.5 * settings_.dt;
+  p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
+  p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
+}
+
+// After a grain's closing kick: at rest and free of contacts, its next step changes nothing, so
+// it is skipped until something touches it.
+inline void Engine::note_if_resting(std::uint32_t k) {
+  awake_[k] = !settings_.skip_resting || touched_[k] || p_.velocity[k] != Vec3::Zero() ||
+              p_.angular_velocity[k] != Vec3::Zero();
+  touched_[k] = 0;
+}
+
+// The opening half of velocity Verlet: v(n+½) = v(n) + dt/2 a(n), x(n+1) = x(n) + dt v(n+½),
+// after the grains' closing kick of the step before when it is still due (the same arithmetic
+// as two passes, in one). Keeps track of how far grains have moved since the last rebuild.
+void Engine::kick_and_drift(bool close_grains) {
   const double dt = settings_.dt;
-  const double half = 0.5 * dt;
   const Vec3 gravity = settings_.gravity;
   // Uses the force and then sets it back to gravity alone, ready for the contacts to add to.
   auto advance = [&](std::size_t k) {
-    p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
-    p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
+    kick_one(k);
     p_.position[k] += dt * p_.velocity[k];
     p_.force[k] = p_.mass[k] * gravity;
     p_.torque[k].setZero();
@@ -197,6 +210,11 @@ void Engine::kick_and_drift() {
   for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
     double& far = farthest[thread];
     for (std::uint32_t k = begin; k < end; ++k) {
+      if (close_grains) {
+        if (!awake_[k] && !touched_[k]) continue;
+        kick_one(k);
+        note_if_resting(k);
+      }
       if (!awake_[k]) continue;  // at rest, no force: nothing changes (its force is gravity, 0)
       advance(k);
       far = std::max(far, (p_.position[k] - position_at_build_[k]).squaredNorm());
@@ -215,23 +233,17 @@ void Engine::kick_and_drift() {
   }
 }
 
-void Engine::kick() {
-  const double half = 0.5 * settings_.dt;
-  auto kick_one = [&](std::size_t k) {
-    p_.velocity[k] += (half * p_.inv_mass[k]) * p_.force[k];
-    p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
-  };
-  const bool skip_resting = settings_.skip_resting;
+void Engine::kick_grains() {
   for_grain_blocks([&](int, std::uint32_t begin, std::uint32_t end) {
     for (std::uint32_t k = begin; k < end; ++k) {
       if (!awake_[k] && !touched_[k]) continue;
       kick_one(k);
-      // At rest and free of contacts, a grain's next step changes nothing: skip it until touched.
-      awake_[k] = !skip_resting || touched_[k] || p_.velocity[k] != Vec3::Zero() ||
-                  p_.angular_velocity[k] != Vec3::Zero();
-      touched_[k] = 0;
+      note_if_resting(k);
     }
   });
+}
+
+void Engine::kick_large() {
   for (std::size_t k = small_count_; k < p_.size(); ++k) kick_one(k);
 }
 
@@ -300,29 +312,16 @@ void Engine::balance_threads() {
     return bounds;
   };
   const std::uint32_t blocks = static_cast<std::uint32_t>(block_start_.size() - 1);
-  for (std::uint32_t parity = 0; parity < 2; ++parity) {
-    // The work of the first q blocks of this parity (blocks parity, parity + 2, …).
-    const std::uint32_t count = (blocks + 1 - parity) / 2;
-    std::vector<std::uint64_t> cumulative(count + 1, 0);
-    for (std::uint32_t q = 0; q < count; ++q) {
-      const std::uint32_t b = 2 * q + parity;
-      cumulative[q + 1] =
-          cumulative[q] + work_before[block_start_[b + 1]] - work_before[block_start_[b]];
-    }
-    phase_split_[parity] = cut(count, [&](std::uint32_t q) { return cumulative[q]; });
-  }
+  thread_blocks_ = cut(blocks, [&](std::uint32_t b) { return work_before[block_start_[b]]; });
 }
 
 template <class Body>
 void Engine::for_grain_blocks(Body&& body) {
   const int threads = threads_for(small_count_);
-  if (phase_split_[0].size() != static_cast<std::size_t>(threads) + 1) balance_threads();
+  if (thread_blocks_.size() != static_cast<std::size_t>(threads) + 1) balance_threads();
   for_each_block(threads, [&](int t) {
-    for (std::uint32_t parity = 0; parity < 2; ++parity)
-      for (std::uint32_t q = phase_split_[parity][t]; q < phase_split_[parity][t + 1]; ++q) {
-        const std::uint32_t b = 2 * q + parity;
-        body(t, block_start_[b], block_start_[b + 1]);
-      }
+    for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b)
+      body(t, block_start_[b], block_start_[b + 1]);
   });
 }
 
@@ -376,7 +375,7 @@ void Engine::rebuild() {
   std::vector<std::uint32_t> order = bin_grains();
   if (settings_.sort_particles) {
     p_.permute(order);
-    std::vector<std::uint8_t> awake(small_count_);
+    std::vector<Flag> awake(small_count_);
     for (std::uint32_t k = 0; k < small_count_; ++k) awake[k] = awake_[order[k]];
     awake_ = std::move(awake);
     grid_order_.resize(small_count_);
@@ -402,7 +401,10 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   const std::uint32_t small = small_count_;
   const double skin = settings_.skin;
   const double inv = 1.0 / cell_size_;
-  // Visits the candidates of grain i (j > i in the 27 cells around it).
+  // Visits the candidates of grain i: the grains j > i within reach, in increasing j. Sorted
+  // by cell, those are the later grains of i's own cell and the grains of the 13 cells that
+  // follow it in the grid's order (a half stencil); unsorted, all 27 cells around it are searched.
+  const bool sorted = settings_.sort_particles;
   auto for_each_neighbor = [&](std::uint32_t i, auto&& visit) {
     const Vec3 u = (p_.position[i] - grid_origin_) * inv;
     const std::int64_t cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
@@ -410,17 +412,31 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
     const std::int64_t cz = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.z()), 0, nz_ - 1);
     const Vec3 xi = p_.position[i];
     const double ri = p_.radius[i];
+    auto check = [&](std::uint32_t j) {
+      const double reach = ri + p_.radius[j] + skin;
+      if ((xi - p_.position[j]).squaredNorm() < reach * reach) visit(j);
+    };
+    const std::int64_t own = cx + nx_ * (cy + ny_ * cz);
+    // (The check of i's own cell only guards the half stencil's assumption.)
+    if (sorted && cell_start_[own] <= i && i < cell_start_[own + 1]) {
+      for (std::uint32_t j = i + 1; j < cell_start_[own + 1]; ++j) check(j);
+      for (std::int64_t dz = 0; dz <= 1; ++dz)
+        for (std::int64_t dy = dz == 0 ? 0 : -1; dy <= 1; ++dy)
+          for (std::int64_t dx = dz == 0 && dy == 0 ? 1 : -1; dx <= 1; ++dx) {
+            const std::int64_t x = cx + dx, y = cy + dy, z = cz + dz;
+            if (x < 0 || x >= nx_ || y < 0 || y >= ny_ || z >= nz_) continue;
+            const std::int64_t c = x + nx_ * (y + ny_ * z);
+            for (std::uint32_t j = cell_start_[c]; j < cell_start_[c + 1]; ++j) check(j);
+          }
+      return;
+    }
     for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
         for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1);
              ++x) {
           const std::int64_t c = x + nx_ * (y + ny_ * z);
-          for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
-            const std::uint32_t j = grid_order_[m];
-            if (j <= i) continue;
-            const double reach = ri + p_.radius[j] + skin;
-            if ((xi - p_.position[j]).squaredNorm() < reach * reach) visit(j);
-          }
+          for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m)
+            if (grid_order_[m] > i) check(grid_order_[m]);
         }
   };
   // One search: each block of rows collects its partners in its own buffer (rows sorted), and
@@ -438,7 +454,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
     for (std::uint32_t i = block_begin(b); i < block_begin(b + 1); ++i) {
       const std::size_t first = found.size();
       for_each_neighbor(i, [&](std::uint32_t j) { found.push_back(j); });
-      std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
+      if (!sorted) std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
       pairs_.row_start[i + 1] = static_cast<std::uint32_t>(found.size() - first);
     }
   });
@@ -626,26 +642,43 @@ void Engine::compute_forces_with(bool advance_springs) {
   large_extra_forces<kRolling>(advance_springs);
 }
 
-// Even blocks, then odd blocks: a block's pairs reach into itself and the next block only, so
-// the blocks of one parity never write the same grain.
+// Each thread sweeps its run of blocks in order. A block's contacts with grains of the next
+// block go to its carry list, which is added to that block once both blocks are done: right
+// away within a thread's run, after all threads for the first block of a run. Every grain thus
+// gets its own block's shares first, then its carry, whatever the number of threads.
 template <RollingModel kRolling>
 void Engine::grain_pair_forces(bool advance_springs) {
-  for (std::uint32_t parity = 0; parity < 2; ++parity) {
-    const std::vector<std::uint32_t>& split = phase_split_[parity];
-    for_each_block(static_cast<int>(split.size()) - 1, [&](int t) {
-      for (std::uint32_t q = split[t]; q < split[t + 1]; ++q) {
-        const std::uint32_t b = 2 * q + parity;
-        pair_rows<kRolling>(block_start_[b], block_start_[b + 1], advance_springs);
-      }
-    });
+  const int threads = static_cast<int>(thread_blocks_.size()) - 1;
+  carry_.resize(block_start_.size() - 1);
+  for_each_block(threads, [&](int t) {
+    for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b) {
+      pair_rows<kRolling>(b, advance_springs);
+      if (b > thread_blocks_[t]) add_carry(b - 1);
+    }
+  });
+  for_each_block(threads, [&](int t) {
+    const std::uint32_t first = thread_blocks_[t];
+    if (first > 0 && first < thread_blocks_[t + 1]) add_carry(first - 1);
+  });
+}
+
+void Engine::add_carry(std::uint32_t from_block) {
+  for (const CarriedShare& share : carry_[from_block]) {
+    p_.force[share.grain] += share.force;
+    p_.torque[share.grain] += share.torque;
+    touched_[share.grain] = 1;
   }
 }
 
-// The rows of grains [begin, end): each pair's force and torques go to both of its grains.
+// The rows of one block: each pair's force and torques go to both of its grains (or, for a
+// grain of the next block, to the block's carry list).
 template <RollingModel kRolling>
-void Engine::pair_rows(std::uint32_t begin, std::uint32_t end, bool advance_springs) {
+void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
   const double dt = settings_.dt;
   PairList& pl = pairs_;
+  const std::uint32_t begin = block_start_[block], end = block_start_[block + 1];
+  std::vector<CarriedShare>& carry = carry_[block];
+  carry.clear();
   for (std::uint32_t i = begin; i < end; ++i) {
     const std::uint32_t first = pl.row_start[i], last = pl.row_start[i + 1];
     const bool i_awake = awake_[i] != 0;
@@ -690,9 +723,15 @@ void Engine::pair_rows(std::uint32_t begin, std::uint32_t end, bool advance_spri
       pl.overlap[k] = g.overlap;
       f += c.force;
       t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-      p_.force[j] -= c.force;
-      p_.torque[j] -= (p_.radius[j] - 0.5 * g.overlap) * c.lever_torque + c.rolling_torque;
-      touched_[j] = 1;
+      const Vec3 torque_j =
+          -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+      if (j < end) {
+        p_.force[j] -= c.force;
+        p_.torque[j] += torque_j;
+        touched_[j] = 1;
+      } else {
+        carry.push_back({j, -c.force, torque_j});
+      }
       touching = true;
     }
     if (touching) {

@@ -9,9 +9,10 @@
 // the grid and refreshed with its own skin, so the grid's cells stay small.
 //
 // Forces: the grains are cut into force blocks, contiguous in the cell order, so that a block's
-// pairs reach no further than the next block. Even blocks run in parallel and add each pair's
-// force to both grains at once, then odd blocks do: no per-pair buffers, no gather, and a fixed
-// order of additions, so results do not depend on the number of threads.
+// pairs reach no further than the next block. Each pair's force goes straight to both grains
+// (no per-pair buffers, no gather); shares for the next block wait in a short carry list. The
+// order of additions depends on the blocks alone, so results do not depend on the number of
+// threads.
 //
 // Resting grains: a grain without velocity, spin or contacts stays exactly where it is while
 // nothing touches it (gravity zero). Such grains are skipped until a moving grain reaches them;
@@ -20,6 +21,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <map>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -70,8 +72,15 @@ class Engine {
   Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable materials,
          EngineSettings settings);
 
-  void step();
-  void run(std::uint64_t steps);
+  void step() { run(1); }
+  void run(std::uint64_t steps) { run_watching(steps, nullptr); }
+  // Runs up to `steps` steps and calls after_step() after each; it returns true to stop there.
+  // Returns the steps taken. Inside after_step() the large particles (a projectile), the clock
+  // and all forces are up to date, but the grains' velocities still lack the step's closing half
+  // kick: it is merged into the next step's opening one (one pass over the grains, not two) and
+  // applied when the run returns.
+  template <class AfterStep>
+  std::uint64_t run_watching(std::uint64_t steps, AfterStep&& after_step);
   // Rebuilds the neighbour lists now (they rebuild themselves when needed; for benchmarks).
   void rebuild_neighbors() { rebuild(); }
 
@@ -146,8 +155,14 @@ class Engine {
 
   Engine() = default;
   void initialize();
-  void kick_and_drift();
-  void kick();
+  // One step up to the forces at its end; the closing half kick is done for the large particles
+  // only. close_grains: first give the grains the previous step's closing half kick.
+  void advance_to_forces(bool close_grains);
+  void kick_and_drift(bool close_grains);
+  void kick_grains();
+  void kick_large();
+  void kick_one(std::size_t k);
+  void note_if_resting(std::uint32_t k);
   void rebuild();
   // Bins the grains; returns the new order of all particles (grains by cell, then large ones).
   std::vector<std::uint32_t> bin_grains();
@@ -158,10 +173,9 @@ class Engine {
   double large_skin_of(std::uint32_t owner) const;
   // Cuts the grains into force blocks (see the top of this file) from the pair list.
   void split_force_blocks();
-  // Shares the blocks among the threads: each thread gets a run of even blocks and a run of odd
-  // ones, with equal work in each parity (moving grains weigh much more than resting ones).
-  // Every loop over grains gives a thread the same blocks, so that their data stays in its
-  // core's cache. Changes no result.
+  // Shares the blocks among the threads: each thread gets a run of blocks with equal work
+  // (moving grains weigh much more than resting ones). Every loop over grains gives a thread the
+  // same blocks, so that their data stays in its core's cache. Changes no result.
   void balance_threads();
   // Runs body(thread, begin, end) on the grains of each thread's blocks, threads in parallel.
   template <class Body>
@@ -174,7 +188,8 @@ class Engine {
   template <RollingModel kRolling>
   void grain_pair_forces(bool advance_springs);
   template <RollingModel kRolling>
-  void pair_rows(std::uint32_t begin, std::uint32_t end, bool advance_springs);
+  void pair_rows(std::uint32_t block, bool advance_springs);
+  void add_carry(std::uint32_t from_block);
   template <RollingModel kRolling>
   void wall_forces(bool advance_springs);
   template <RollingModel kRolling>
@@ -213,17 +228,37 @@ class Engine {
   PairList spare_pairs_;
   std::vector<std::vector<std::uint32_t>> search_buffers_;
   std::vector<std::uint32_t> block_start_;   // force block b: grains [start[b], start[b+1])
-  // Blocks of parity p, numbered b = 2q + p: thread t runs q in [phase_split_[p][t], …[t + 1]).
-  std::vector<std::uint32_t> phase_split_[2];
+  std::vector<std::uint32_t> thread_blocks_;  // thread t runs blocks [blocks[t], blocks[t+1])
+  struct CarriedShare {  // a contact's share for a grain of the next block
+    std::uint32_t grain;
+    Vec3 force, torque;
+  };
+  std::vector<std::vector<CarriedShare>> carry_;  // per block, from the last evaluation
   std::uint64_t balanced_at_step_ = 0;
   // Per grain: moving or touching something at the last step's end (else at rest and skipped),
   // and touched by a contact in the force evaluation under way.
-  std::vector<std::uint8_t> awake_, touched_;
+  // (Not bytes: a store through a char type may alias anything, and would make the compiler
+  // reload every array's address in the pair loop after each contact.)
+  using Flag = std::uint16_t;
+  std::vector<Flag> awake_, touched_;
   std::vector<LargeList> large_lists_;
   std::vector<WallList> wall_lists_;
   // Contacts of large particles with walls and with each other, keyed by (id, id or −1 − wall).
   std::map<std::pair<std::int64_t, std::int64_t>, ContactHistory> large_extra_history_;
   NeighborStats stats_;
 };
+
+template <class AfterStep>
+std::uint64_t Engine::run_watching(std::uint64_t steps, AfterStep&& after_step) {
+  std::uint64_t done = 0;
+  bool stop = false;
+  while (done < steps && !stop) {
+    advance_to_forces(done > 0);
+    ++done;
+    if constexpr (!std::is_same_v<std::decay_t<AfterStep>, std::nullptr_t>) stop = after_step();
+  }
+  if (done > 0) kick_grains();
+  return done;
+}
 
 }  // namespace gdrag::dem

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/atomic_file.hpp"
@@ -157,8 +159,10 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   std::optional<double> rest_since;
   bool touched = false;
   std::uint64_t n = 0;
-  while (true) {
-    engine.step();
+  std::optional<StopReason> stop;
+  // After each step: the projectile, the clock and the forces are up to date (the grains are
+  // only between runs, see Engine::run_watching).
+  auto after_step = [&] {
     ++n;
     const std::size_t k = handle.index();
     const double t = engine.time() - t0;
@@ -170,7 +174,6 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
     }
     out.max_depth = std::max(out.max_depth, context.bed.surface_z - (p.position[k].z() - r));
     rest_since = speed < projectile.rest_speed ? rest_since.value_or(t) : std::optional<double>{};
-    std::optional<StopReason> stop;
     if (spec.floor_z && p.position[k].z() - r <= *spec.floor_z + projectile.diameter / 2)
       stop = StopReason::floor;
     else if (rest_since && t - *rest_since >= projectile.rest_time)
@@ -178,15 +181,20 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
     else if (t >= spec.simulation.duration - 0.5 * dt)
       stop = StopReason::time_limit;
     if (n % sample_every == 0 || stop) trajectory.samples.push_back(sample_of(engine, k, t));
-    if ((snapshot_every > 0 && n % snapshot_every == 0) || (stop && snapshot_every > 0))
-      write_frame();
     progress.update(t, n);
     if (stop) {
       out.reason = *stop;
       out.final_speed = speed;
       out.final_depth = context.bed.surface_z - (p.position[k].z() - r);
-      break;
     }
+    return stop.has_value();
+  };
+  while (!stop) {
+    // A run ends at each snapshot, so that the frame has the grains' whole velocities.
+    const std::uint64_t steps = snapshot_every > 0 ? snapshot_every - n % snapshot_every
+                                                   : std::numeric_limits<std::uint64_t>::max();
+    engine.run_watching(steps, after_step);
+    if (snapshot_every > 0 && (n % snapshot_every == 0 || stop)) write_frame();
   }
   out.stage.steps = n;
   out.stage.simulated_time = engine.time() - t0;

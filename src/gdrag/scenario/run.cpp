@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -78,8 +79,11 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
   particles.stream() << kParticleColumns << '\n';
   write_frame(particles.stream(), engine);
   const auto start = std::chrono::steady_clock::now();
-  for (std::uint64_t s = 1; s <= steps; ++s) {
-    engine.step();
+  for (std::uint64_t s = 0; s < steps;) {
+    // One run per frame: the engine's steps merge their kicks within a run.
+    const std::uint64_t run = every > 0 ? std::min(every - s % every, steps - s) : steps - s;
+    engine.run(run);
+    s += run;
     if ((every > 0 && s % every == 0) || s == steps) write_frame(particles.stream(), engine);
   }
   const double wall =
