@@ -81,5 +81,45 @@ TEST(RestingGrains, NewGravityWakesThem) {
   EXPECT_EQ(bottom, 16 * 16);
 }
 
+// Within a run the grains' closing half kick is merged into the next step's opening one: the
+// same arithmetic, so a run of n steps and n single steps give the same bits (here under
+// gravity, so that every grain moves).
+TEST(MergedKicks, ARunEqualsSingleSteps) {
+  Engine single = resting_lattice_hit(true);
+  Engine merged = resting_lattice_hit(true);
+  single.set_gravity(Vec3(0, 0, -9.81));
+  merged.set_gravity(Vec3(0, 0, -9.81));
+  for (int s = 0; s < 400; ++s) single.step();
+  merged.run(400);
+  const ParticleStore& a = single.particles();
+  const ParticleStore& b = merged.particles();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
+  }
+}
+
+// after_step() sees every step and can stop the run; the projectile (a large particle) is
+// whole at each call.
+TEST(MergedKicks, RunWatchingStopsWhereAsked) {
+  Engine watched = resting_lattice_hit(true);
+  Engine stepped = resting_lattice_hit(true);
+  const std::size_t projectile = watched.index_of(16 * 16 * 12);
+  int calls = 0;
+  const std::uint64_t done = watched.run_watching(100, [&] {
+    ++calls;
+    stepped.step();
+    EXPECT_EQ(watched.particles().velocity[projectile],
+              stepped.particles().velocity[stepped.index_of(16 * 16 * 12)]);
+    return calls == 37;
+  });
+  EXPECT_EQ(done, 37u);
+  EXPECT_EQ(calls, 37);
+  EXPECT_EQ(watched.steps_done(), 37u);
+  EXPECT_EQ(watched.particles().velocity, stepped.particles().velocity);
+}
+
 }  // namespace
 }  // namespace gdrag::dem

@@ -199,16 +199,13 @@ inline void Engine::note_if_resting(std::uint32_t k) {
 void Engine::kick_and_drift(bool close_grains) {
   const double dt = settings_.dt;
   const Vec3 gravity = settings_.gravity;
-  // Uses the force and then sets it back to gravity alone, ready for the contacts to add to.
   auto advance = [&](std::size_t k) {
     kick_one(k);
     p_.position[k] += dt * p_.velocity[k];
-    p_.force[k] = p_.mass[k] * gravity;
-    p_.torque[k].setZero();
   };
   std::vector<double> farthest(threads_for(small_count_), 0.0);  // squared, per thread
   for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
-    double& far = farthest[thread];
+    double far = farthest[thread];  // a local: a store through a reference would alias the arrays
     for (std::uint32_t k = begin; k < end; ++k) {
       if (close_grains) {
         if (!awake_[k] && !touched_[k]) continue;
@@ -219,11 +216,14 @@ void Engine::kick_and_drift(bool close_grains) {
       advance(k);
       far = std::max(far, (p_.position[k] - position_at_build_[k]).squaredNorm());
     }
+    farthest[thread] = far;
   });
   grain_drift_ = std::sqrt(*std::max_element(farthest.begin(), farthest.end()));
   // Large particles; their orientation follows q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
   for (std::size_t k = small_count_; k < p_.size(); ++k) {
     advance(k);
+    p_.force[k] = p_.mass[k] * gravity;  // ready for the contacts to add to
+    p_.torque[k].setZero();
     const Vec3& w = p_.angular_velocity[k];
     const double angle = w.norm() * dt;
     if (angle > 0) {
@@ -679,6 +679,14 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
   const std::uint32_t begin = block_start_[block], end = block_start_[block + 1];
   std::vector<CarriedShare>& carry = carry_[block];
   carry.clear();
+  // The block's moving grains start from gravity alone (a resting grain's force is gravity
+  // already); done here rather than in the drift, so that these lines are written once a step.
+  const Vec3 gravity = settings_.gravity;
+  for (std::uint32_t k = begin; k < end; ++k)
+    if (awake_[k]) {
+      p_.force[k] = p_.mass[k] * gravity;
+      p_.torque[k].setZero();
+    }
   for (std::uint32_t i = begin; i < end; ++i) {
     const std::uint32_t first = pl.row_start[i], last = pl.row_start[i + 1];
     const bool i_awake = awake_[i] != 0;
