@@ -731,8 +731,7 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
       pl.overlap[k] = g.overlap;
       f += c.force;
       t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-      const Vec3 torque_j =
-          -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+      const Vec3 torque_j = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
       if (j < end) {
         p_.force[j] -= c.force;
         p_.torque[j] += torque_j;

@@ -227,9 +227,9 @@ class Engine {
   // that a build reuses memory instead of touching fresh pages.
   PairList spare_pairs_;
   std::vector<std::vector<std::uint32_t>> search_buffers_;
-  std::vector<std::uint32_t> block_start_;   // force block b: grains [start[b], start[b+1])
+  std::vector<std::uint32_t> block_start_;    // force block b: grains [start[b], start[b+1])
   std::vector<std::uint32_t> thread_blocks_;  // thread t runs blocks [blocks[t], blocks[t+1])
-  struct CarriedShare {  // a contact's share for a grain of the next block
+  struct CarriedShare {                       // a contact's share for a grain of the next block
     std::uint32_t grain;
     Vec3 force, torque;
   };
