@@ -286,33 +286,55 @@ void Engine::balance_threads() {
   balanced_at_step_ = steps_;
   const std::uint32_t small = small_count_;
   const int threads = threads_for(small);
-  // A moving grain costs its update and its pairs; a resting one a glance at its partners.
-  std::vector<std::uint64_t> work_before(small + 1, 0);
-  for (std::uint32_t i = 0; i < small; ++i) {
-    const std::uint64_t pairs = pairs_.row_start[i + 1] - pairs_.row_start[i];
-    work_before[i + 1] = work_before[i] + (awake_[i] ? 16 + 4 * pairs : 1 + pairs / 4);
-  }
-  // Cuts a sorted sequence of `count` cumulative works at equal shares; returns count + 1 bounds.
-  auto cut = [&](std::uint32_t count, auto&& cumulative) {
-    std::vector<std::uint32_t> bounds(threads + 1, count);
-    bounds[0] = 0;
-    const std::uint64_t total = cumulative(count);
-    for (int t = 1; t < threads; ++t) {
-      const std::uint64_t target = total * t / threads;
-      std::uint32_t lo = bounds[t - 1], hi = count;
-      while (lo < hi) {
-        const std::uint32_t mid = lo + (hi - lo) / 2;
-        if (cumulative(mid) < target)
-          lo = mid + 1;
-        else
-          hi = mid;
-      }
-      bounds[t] = lo;
-    }
-    return bounds;
-  };
   const std::uint32_t blocks = static_cast<std::uint32_t>(block_start_.size() - 1);
-  thread_blocks_ = cut(blocks, [&](std::uint32_t b) { return work_before[block_start_[b]]; });
+  // Each block's cost: the time its loops took since the last balance when there is one (it
+  // knows contacts, resting grains and caches), else a model: a moving grain costs its update and
+  // its pairs, a resting one a glance at its partners.
+  std::vector<double> cost_before(blocks + 1, 0.0);
+  const bool measured = block_seconds_.size() == blocks &&
+                        std::accumulate(block_seconds_.begin(), block_seconds_.end(), 0.0) > 0;
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    double cost = 0;
+    if (measured) {
+      cost = block_seconds_[b];
+    } else {
+      for (std::uint32_t i = block_start_[b]; i < block_start_[b + 1]; ++i) {
+        const double pairs = pairs_.row_start[i + 1] - pairs_.row_start[i];
+        cost += awake_[i] ? 16 + 4 * pairs : 1 + pairs / 4;
+      }
+    }
+    cost_before[b + 1] = cost_before[b] + cost;
+  }
+  block_seconds_.assign(blocks, 0.0);
+  // Runs of blocks with equal shares of the total.
+  thread_blocks_.assign(threads + 1, blocks);
+  thread_blocks_[0] = 0;
+  for (int t = 1; t < threads; ++t) {
+    const double target = cost_before[blocks] * t / threads;
+    thread_blocks_[t] = static_cast<std::uint32_t>(
+        std::lower_bound(cost_before.begin() + thread_blocks_[t - 1], cost_before.end(), target) -
+        cost_before.begin());
+    thread_blocks_[t] = std::min(thread_blocks_[t], blocks);
+  }
+}
+
+// Spreads the old blocks' measured times over the new blocks, by the grain indices they share
+// (a rebuild moves grains little in the order), so that the first balance after it is measured.
+void Engine::carry_block_times(const std::vector<std::uint32_t>& old_start,
+                               const std::vector<double>& old_seconds) {
+  const std::uint32_t blocks = static_cast<std::uint32_t>(block_start_.size() - 1);
+  block_seconds_.assign(blocks, 0.0);
+  if (old_seconds.size() + 1 != old_start.size()) return;
+  std::uint32_t o = 0;
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const std::uint32_t begin = block_start_[b], end = block_start_[b + 1];
+    while (o < old_seconds.size() && old_start[o + 1] <= begin) ++o;
+    for (std::uint32_t q = o; q < old_seconds.size() && old_start[q] < end; ++q) {
+      const std::uint32_t shared = std::min(end, old_start[q + 1]) - std::max(begin, old_start[q]);
+      const std::uint32_t size = old_start[q + 1] - old_start[q];
+      if (size > 0) block_seconds_[b] += old_seconds[q] * shared / size;
+    }
+  }
 }
 
 template <class Body>
@@ -320,8 +342,11 @@ void Engine::for_grain_blocks(Body&& body) {
   const int threads = threads_for(small_count_);
   if (thread_blocks_.size() != static_cast<std::size_t>(threads) + 1) balance_threads();
   for_each_block(threads, [&](int t) {
-    for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b)
+    for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b) {
+      const double start = omp_get_wtime();
       body(t, block_start_[b], block_start_[b + 1]);
+      block_seconds_[b] += omp_get_wtime() - start;
+    }
   });
 }
 
@@ -393,7 +418,10 @@ void Engine::rebuild() {
   build_wall_lists(order);
   for (LargeList& list : large_lists_) refresh_large_list(list, order);
   stats_.pairs = pairs_.partner.size();
+  const std::vector<std::uint32_t> old_blocks = block_start_;
+  const std::vector<double> old_seconds = block_seconds_;
   split_force_blocks();
+  carry_block_times(old_blocks, old_seconds);
   balance_threads();
 }
 
@@ -652,8 +680,10 @@ void Engine::grain_pair_forces(bool advance_springs) {
   carry_.resize(block_start_.size() - 1);
   for_each_block(threads, [&](int t) {
     for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b) {
+      const double start = omp_get_wtime();
       pair_rows<kRolling>(b, advance_springs);
       if (b > thread_blocks_[t]) add_carry(b - 1);
+      block_seconds_[b] += omp_get_wtime() - start;
     }
   });
   for_each_block(threads, [&](int t) {

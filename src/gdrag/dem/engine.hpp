@@ -177,6 +177,8 @@ class Engine {
   // (moving grains weigh much more than resting ones). Every loop over grains gives a thread the
   // same blocks, so that their data stays in its core's cache. Changes no result.
   void balance_threads();
+  void carry_block_times(const std::vector<std::uint32_t>& old_start,
+                         const std::vector<double>& old_seconds);
   // Runs body(thread, begin, end) on the grains of each thread's blocks, threads in parallel.
   template <class Body>
   void for_grain_blocks(Body&& body);
@@ -229,6 +231,7 @@ class Engine {
   std::vector<std::vector<std::uint32_t>> search_buffers_;
   std::vector<std::uint32_t> block_start_;    // force block b: grains [start[b], start[b+1])
   std::vector<std::uint32_t> thread_blocks_;  // thread t runs blocks [blocks[t], blocks[t+1])
+  std::vector<double> block_seconds_;         // time each block's loops took since the last balance
   struct CarriedShare {                       // a contact's share for a grain of the next block
     std::uint32_t grain;
     Vec3 force, torque;

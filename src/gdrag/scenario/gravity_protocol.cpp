@@ -106,6 +106,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
     return report;
   }
   const auto start = Clock::now();
+  const std::uint64_t rebuilds_before = engine.neighbor_stats().rebuilds;
   const double t0 = engine.time();
   const std::uint64_t check = steps_per_check(engine);
   progress.begin("settle", bed.settle_time_limit, engine.particles().size());
@@ -135,6 +136,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
   report.simulated_time = engine.time() - t0;
   report.wall_time = seconds_since(start);
   report.details = {{"gravity", bed.preparation_gravity},
+                    {"neighbor_rebuilds", engine.neighbor_stats().rebuilds - rebuilds_before},
                     {"dt", engine.settings().dt},
                     {"kinetic_energy_per_grain_over_mgd", ratio},
                     {"settled", ratio < bed.settle_energy}};
@@ -150,6 +152,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
   engine.set_gravity(gravity);
   const SettleCriterion criterion(engine.particles(), gravity.norm());
   const auto start = Clock::now();
+  const std::uint64_t rebuilds_before = engine.neighbor_stats().rebuilds;
   const double t0 = engine.time();
   const double h0 = mean_height(engine.particles(), region.floor_z);
   const std::uint64_t check = steps_per_check(engine);
@@ -181,6 +184,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
   report.simulated_time = engine.time() - t0;
   report.wall_time = seconds_since(start);
   report.details = {{"gravity", gravity.norm()},
+                    {"neighbor_rebuilds", engine.neighbor_stats().rebuilds - rebuilds_before},
                     {"dt", engine.settings().dt},
                     {"expansion", expansion},
                     {"quenched", relaxation.quench},

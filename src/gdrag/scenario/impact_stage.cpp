@@ -113,6 +113,7 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   ImpactOutcome out;
   out.stage.stage = "impact";
   const auto start = Clock::now();
+  const std::uint64_t rebuilds_before = engine.neighbor_stats().rebuilds;
   const std::int64_t id = launch_projectile(engine, spec, context.region);
   ProjectileHandle handle(engine, id);
   out.stage.particles = engine.particles().size();
@@ -200,6 +201,9 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   out.stage.simulated_time = engine.time() - t0;
   out.stage.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   out.stage.ended_by = stop_reason_text(out.reason);
+  // How often the grains' neighbour list was rebuilt: the cost that `[neighbor] impact_skin`
+  // trades against the pairs a larger skin adds.
+  out.stage.details["neighbor_rebuilds"] = engine.neighbor_stats().rebuilds - rebuilds_before;
   progress.end(out.stage.ended_by);
 
   io::TrajectoryMeta& meta = trajectory.meta;
