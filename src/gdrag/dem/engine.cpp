@@ -141,14 +141,14 @@ void Engine::initialize() {
   std::fill(awake_.begin(), awake_.end(), 1);
   std::fill(touched_.begin(), touched_.end(), 0);
   rebuild();
-  reset_forces();
+  reset_large_forces();  // the grains' forces are set back by the pair pass (all are awake)
   compute_forces(false);
   std::fill(touched_.begin(), touched_.end(), 0);
   initialized_ = true;
 }
 
-void Engine::reset_forces() {
-  for (std::size_t k = 0; k < p_.size(); ++k) {
+void Engine::reset_large_forces() {
+  for (std::size_t k = small_count_; k < p_.size(); ++k) {
     p_.force[k] = p_.mass[k] * settings_.gravity;
     p_.torque[k].setZero();
   }
@@ -185,9 +185,11 @@ inline void Engine::kick_one(std::size_t k) {
   p_.angular_velocity[k] += (half * p_.inv_inertia[k]) * p_.torque[k];
 }
 
-// After a grain's closing kick: at rest and free of contacts, its next step changes nothing, so
-// it is skipped until something touches it.
-inline void Engine::note_if_resting(std::uint32_t k) {
+// A grain's closing kick, unless it rests untouched. After it: at rest and free of contacts,
+// the grain's next step changes nothing, so it is skipped until something touches it.
+inline void Engine::close_grain(std::uint32_t k) {
+  if (!awake_[k] && !touched_[k]) return;
+  kick_one(k);
   awake_[k] = !settings_.skip_resting || touched_[k] || p_.velocity[k] != Vec3::Zero() ||
               p_.angular_velocity[k] != Vec3::Zero();
   touched_[k] = 0;
@@ -198,7 +200,6 @@ inline void Engine::note_if_resting(std::uint32_t k) {
 // as two passes, in one). Keeps track of how far grains have moved since the last rebuild.
 void Engine::kick_and_drift(bool close_grains) {
   const double dt = settings_.dt;
-  const Vec3 gravity = settings_.gravity;
   auto advance = [&](std::size_t k) {
     kick_one(k);
     p_.position[k] += dt * p_.velocity[k];
@@ -207,11 +208,7 @@ void Engine::kick_and_drift(bool close_grains) {
   for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
     double far = farthest[thread];  // a local: a store through a reference would alias the arrays
     for (std::uint32_t k = begin; k < end; ++k) {
-      if (close_grains) {
-        if (!awake_[k] && !touched_[k]) continue;
-        kick_one(k);
-        note_if_resting(k);
-      }
+      if (close_grains) close_grain(k);
       if (!awake_[k]) continue;  // at rest, no force: nothing changes (its force is gravity, 0)
       advance(k);
       far = std::max(far, (p_.position[k] - position_at_build_[k]).squaredNorm());
@@ -222,8 +219,6 @@ void Engine::kick_and_drift(bool close_grains) {
   // Large particles; their orientation follows q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
   for (std::size_t k = small_count_; k < p_.size(); ++k) {
     advance(k);
-    p_.force[k] = p_.mass[k] * gravity;  // ready for the contacts to add to
-    p_.torque[k].setZero();
     const Vec3& w = p_.angular_velocity[k];
     const double angle = w.norm() * dt;
     if (angle > 0) {
@@ -231,15 +226,12 @@ void Engine::kick_and_drift(bool close_grains) {
       p_.orientation[k].normalize();
     }
   }
+  reset_large_forces();  // ready for the contacts to add to
 }
 
 void Engine::kick_grains() {
   for_grain_blocks([&](int, std::uint32_t begin, std::uint32_t end) {
-    for (std::uint32_t k = begin; k < end; ++k) {
-      if (!awake_[k] && !touched_[k]) continue;
-      kick_one(k);
-      note_if_resting(k);
-    }
+    for (std::uint32_t k = begin; k < end; ++k) close_grain(k);
   });
 }
 
@@ -519,7 +511,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
         const double sign = a < c ? 1.0 : -1.0;
         pairs_.shear[q] = sign * old.shear[found];
         if (epsd) pairs_.rolling[q] = sign * old.rolling[found];
-        // The overlap comes along as the marker of a contact (see grain_pair_forces).
+        // The overlap comes along as the marker of a contact (see pair_rows).
         pairs_.overlap[q] = old.overlap[found];
       }
   });
@@ -660,8 +652,9 @@ void Engine::compute_forces(bool advance_springs) {
   }
 }
 
-// The force passes in order: grain pairs, walls, large particles. Each adds to the forces and
-// torques that the step's drift has set back to gravity alone.
+// The force passes in order: grain pairs, walls, large particles. Each adds to forces and
+// torques that start from gravity alone (the pair pass sets the moving grains back to it, the
+// drift the large particles).
 template <RollingModel kRolling>
 void Engine::compute_forces_with(bool advance_springs) {
   grain_pair_forces<kRolling>(advance_springs);

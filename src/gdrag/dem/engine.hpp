@@ -162,7 +162,7 @@ class Engine {
   void kick_grains();
   void kick_large();
   void kick_one(std::size_t k);
-  void note_if_resting(std::uint32_t k);
+  void close_grain(std::uint32_t k);
   void rebuild();
   // Bins the grains; returns the new order of all particles (grains by cell, then large ones).
   std::vector<std::uint32_t> bin_grains();
@@ -182,8 +182,8 @@ class Engine {
   // Runs body(thread, begin, end) on the grains of each thread's blocks, threads in parallel.
   template <class Body>
   void for_grain_blocks(Body&& body);
-  // Every force and torque back to its start: gravity alone.
-  void reset_forces();
+  // The large particles' forces and torques back to their start: gravity alone.
+  void reset_large_forces();
   void compute_forces(bool advance_springs = true);
   template <RollingModel kRolling>
   void compute_forces_with(bool advance_springs);
