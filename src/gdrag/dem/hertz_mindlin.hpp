@@ -35,6 +35,13 @@ struct ContactForce {
   double normal_force;  // signed normal magnitude (slightly negative at the end of a contact)
 };
 
+// v − (v·n) n, the part of v normal to the unit vector n. Written out: GCC declines to inline
+// Eigen's loop for `v -= (v·n) n`, and a call inside the contact loop spills every register.
+[[gnu::always_inline]] inline Vec3 tangential_part(const Vec3& v, const Vec3& n) {
+  const double along = v.dot(n);
+  return {v.x() - along * n.x(), v.y() - along * n.y(), v.z() - along * n.z()};
+}
+
 // Always inlined: it is the innermost loop body of every force evaluation.
 template <RollingModel kRolling>
 [[gnu::always_inline]] inline ContactForce hertz_mindlin(const PairConstants& p,
@@ -54,18 +61,20 @@ template <RollingModel kRolling>
   const double f_n = k_n * g.overlap - gamma_n * v_n;
 
   const Vec3 v_t = g.relative_velocity - v_n * n - g.surface_spin.cross(n);
-  Vec3 shear = history.shear + v_t * dt;
-  shear -= shear.dot(n) * n;
+  Vec3 shear = tangential_part(history.shear + v_t * dt, n);
   Vec3 f_t;
-  const double spring = k_t * shear.norm();
   // Coulomb's limit: μ |k_n δ − w γ_n v_n|. With w = 0 (the default, CoulombLimit::elastic) it
   // is the elastic force alone; as γ_n depends on δ only, the damping's impulse over a whole
   // contact is zero and gross sliding transfers exactly μ (1 + e) m v_n (Chung–Ooi tests 4–8).
   // With w = 1 it is LIGGGHTS' μ|F_n|, which at e = 0.5 transfers 17 % more.
   const double limit =
       p.friction * std::abs(k_n * g.overlap - p.coulomb_damping_weight * gamma_n * v_n);
-  if (spring > limit) {
+  // Compared squared: a sticking contact, the common case, then needs no square root (whose
+  // latency sits on the contact's critical path).
+  const double spring_squared = k_t * k_t * shear.squaredNorm();
+  if (spring_squared > limit * limit) {
     // Gross sliding: the spring is shortened to carry exactly the Coulomb force, no damping.
+    const double spring = k_t * shear.norm();
     const double ratio = spring > 0 ? limit / spring : 0.0;
     shear *= ratio;
     f_t = -k_t * shear;
@@ -87,11 +96,10 @@ template <RollingModel kRolling>
           -(p.rolling_friction * k_n * g.overlap * g.effective_radius / spin) * g.relative_spin;
   } else if constexpr (kRolling == RollingModel::epsd) {
     // Elastic-plastic spring: k_r = 2.25 k_n μ_r² R*², capped at μ_r R* |F_n|.
-    const Vec3 rolling_spin = g.relative_spin - g.relative_spin.dot(n) * n;
+    const Vec3 rolling_spin = tangential_part(g.relative_spin, n);
     const double k_r = 2.25 * k_n * p.rolling_friction * p.rolling_friction * g.effective_radius *
                        g.effective_radius;
-    Vec3 torque = -k_r * (history.rolling + rolling_spin * dt).eval();
-    torque -= torque.dot(n) * n;
+    Vec3 torque = tangential_part(-k_r * (history.rolling + rolling_spin * dt), n);
     const double cap = p.rolling_friction * g.effective_radius * std::abs(f_n);
     const double magnitude = torque.norm();
     if (magnitude > cap) torque *= cap / magnitude;
