@@ -421,43 +421,68 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   const std::uint32_t small = small_count_;
   const double skin = settings_.skin;
   const double inv = 1.0 / cell_size_;
-  // Visits the candidates of grain i: the grains j > i within reach, in increasing j. Sorted
-  // by cell, those are the later grains of i's own cell and the grains of the 13 cells that
-  // follow it in the grid's order (a half stencil); unsorted, all 27 cells around it are searched.
+  // Appends to found[0, count) the partners of grain i: the grains j > i within reach, in
+  // increasing j. Sorted by cell, those are the later grains of i's own cell and the grains of
+  // the 13 cells that follow it in the grid's order (a half stencil); unsorted, all 27 cells
+  // around it are searched.
   const bool sorted = settings_.sort_particles;
-  auto for_each_neighbor = [&](std::uint32_t i, auto&& visit) {
-    const Vec3 u = (p_.position[i] - grid_origin_) * inv;
+  const Vec3* position = p_.position.data();
+  const double* radius = p_.radius.data();
+  auto append_partners = [&](std::uint32_t i, std::vector<std::uint32_t>& found,
+                             std::size_t& count) {
+    const Vec3 u = (position[i] - grid_origin_) * inv;
     const std::int64_t cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
     const std::int64_t cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.y()), 0, ny_ - 1);
     const std::int64_t cz = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.z()), 0, nz_ - 1);
-    const Vec3 xi = p_.position[i];
-    const double ri = p_.radius[i];
-    auto check = [&](std::uint32_t j) {
-      const double reach = ri + p_.radius[j] + skin;
-      if ((xi - p_.position[j]).squaredNorm() < reach * reach) visit(j);
+    const Vec3 xi = position[i];
+    const double ri = radius[i] + skin;
+    auto within_reach = [&](std::uint32_t j) {
+      const double reach = ri + radius[j];
+      return (xi - position[j]).squaredNorm() < reach * reach;
     };
     const std::int64_t own = cx + nx_ * (cy + ny_ * cz);
     // (The check of i's own cell only guards the half stencil's assumption.)
     if (sorted && cell_start_[own] <= i && i < cell_start_[own + 1]) {
-      for (std::uint32_t j = i + 1; j < cell_start_[own + 1]; ++j) check(j);
-      for (std::int64_t dz = 0; dz <= 1; ++dz)
-        for (std::int64_t dy = dz == 0 ? 0 : -1; dy <= 1; ++dy)
-          for (std::int64_t dx = dz == 0 && dy == 0 ? 1 : -1; dx <= 1; ++dx) {
-            const std::int64_t x = cx + dx, y = cy + dy, z = cz + dz;
-            if (x < 0 || x >= nx_ || y < 0 || y >= ny_ || z >= nz_) continue;
-            const std::int64_t c = x + nx_ * (y + ny_ * z);
-            for (std::uint32_t j = cell_start_[c]; j < cell_start_[c + 1]; ++j) check(j);
-          }
+      // Cells x − 1 … x + 1 of a grid row are neighbours in the order: each row of the stencil
+      // is one run of grains, scanned without a branch (about one candidate in four is kept,
+      // which a branch would mispredict).
+      auto scan = [&](std::uint32_t from, std::uint32_t to) {
+        if (count + (to - from) > found.size())
+          found.resize(std::max<std::size_t>(count + (to - from), 2 * found.size()));
+        std::uint32_t* out = found.data();
+        for (std::uint32_t j = from; j < to; ++j) {
+          out[count] = j;
+          count += within_reach(j);
+        }
+      };
+      auto run_start = [&](std::int64_t y, std::int64_t z, std::int64_t x) {
+        return cell_start_[x + nx_ * (y + ny_ * z)];
+      };
+      const std::int64_t x_lo = std::max<std::int64_t>(cx - 1, 0);
+      const std::int64_t x_end = std::min(cx + 2, nx_);  // one past the run's last cell
+      scan(i + 1, run_start(cy, cz, std::min(cx + 2, nx_)));
+      if (cy + 1 < ny_) scan(run_start(cy + 1, cz, x_lo), run_start(cy + 1, cz, x_end));
+      if (cz + 1 < nz_)
+        for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1);
+             ++y)
+          scan(run_start(y, cz + 1, x_lo), run_start(y, cz + 1, x_end));
       return;
     }
+    auto keep = [&](std::uint32_t j) {
+      if (count == found.size()) found.resize(std::max<std::size_t>(64, 2 * count));
+      found[count++] = j;
+    };
+    const std::size_t first = count;
     for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
         for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1);
              ++x) {
           const std::int64_t c = x + nx_ * (y + ny_ * z);
           for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m)
-            if (grid_order_[m] > i) check(grid_order_[m]);
+            if (grid_order_[m] > i && within_reach(grid_order_[m])) keep(grid_order_[m]);
         }
+    std::sort(found.begin() + static_cast<std::ptrdiff_t>(first),
+              found.begin() + static_cast<std::ptrdiff_t>(count));
   };
   // One search: each block of rows collects its partners in its own buffer (rows sorted), and
   // the blocks are then laid end to end. The list is the same for any number of blocks.
@@ -470,13 +495,13 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   };
   for_each_block(blocks, [&](int b) {
     std::vector<std::uint32_t>& found = search_buffers_[b];
-    found.clear();
+    std::size_t count = 0;
     for (std::uint32_t i = block_begin(b); i < block_begin(b + 1); ++i) {
-      const std::size_t first = found.size();
-      for_each_neighbor(i, [&](std::uint32_t j) { found.push_back(j); });
-      if (!sorted) std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
-      pairs_.row_start[i + 1] = static_cast<std::uint32_t>(found.size() - first);
+      const std::size_t first = count;
+      append_partners(i, found, count);
+      pairs_.row_start[i + 1] = static_cast<std::uint32_t>(count - first);
     }
+    found.resize(count);
   });
   for (std::uint32_t i = 0; i < small; ++i) pairs_.row_start[i + 1] += pairs_.row_start[i];
   const std::size_t total = pairs_.row_start[small];
@@ -621,8 +646,13 @@ inline ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, c
   g.surface_spin =
       (ri - 0.5 * overlap) * p_.angular_velocity[i] + (rj - 0.5 * overlap) * p_.angular_velocity[j];
   g.relative_spin = p_.angular_velocity[i] - p_.angular_velocity[j];
-  g.effective_radius = ri * rj / (ri + rj);
-  g.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
+  // R* = ri rj / (ri + rj) and m* = 1 / (1/mi + 1/mj) from one division (the divider, which
+  // also takes the square roots, limits the contact loop). Callers exclude two fixed particles.
+  const double radius_sum = ri + rj;
+  const double inverse_mass_sum = p_.inv_mass[i] + p_.inv_mass[j];
+  const double inverse_product = 1.0 / (radius_sum * inverse_mass_sum);
+  g.effective_radius = ri * rj * inverse_mass_sum * inverse_product;
+  g.effective_mass = radius_sum * inverse_product;
   return g;
 }
 
@@ -743,7 +773,7 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
         }
         continue;
       }
-      const ContactGeometry g = pair_geometry(i, j, d / dist, reach - dist);
+      const ContactGeometry g = pair_geometry(i, j, d * (1.0 / dist), reach - dist);
       ContactHistory history{pl.shear[k], Vec3::Zero()};
       if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
       const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
@@ -825,7 +855,7 @@ void Engine::large_forces(bool advance_springs) {
         continue;
       }
       const double dist = std::sqrt(dist2);
-      const ContactGeometry g = pair_geometry(o, j, d / dist, reach - dist);
+      const ContactGeometry g = pair_geometry(o, j, d * (1.0 / dist), reach - dist);
       const ContactForce c = hertz_mindlin<kRolling>(
           materials_.pair(p_.material[o], p_.material[j]), g, dt, list.history[e], advance_springs);
       list.force[e] = c.force;
