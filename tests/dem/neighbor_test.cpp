@@ -1,9 +1,12 @@
 // The neighbour search must never miss a contact, also with a large particle among grains.
+#include <omp.h>
+
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "dem/dem_test_support.hpp"
+#include "gdrag/dem/engine.hpp"
 
 namespace gdrag {
 namespace {
@@ -71,6 +74,41 @@ TEST(NeighborSearch, SortingKeepsThePhysics) {
     // Chaotic growth of round-off over 3000 steps stays far below a micrometre.
     EXPECT_LT((a - b).norm(), 1e-9) << "particle " << id;
   }
+}
+
+// The list holds exactly the pairs within r_i + r_j + skin, counted by brute force: sorted by
+// cell (the half stencil scanned as runs of grains) and unsorted (all 27 cells), on one thread
+// and two. Grains fill a box of about 10 cells a side, so every edge and corner of the grid is
+// visited; they may overlap, as only the list is looked at (built before any step).
+TEST(NeighborSearch, ListHoldsExactlyThePairsWithinReach) {
+  const double skin = 0.5e-3;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> where(0.0, 0.04), radius(1.6e-3, 1.8e-3);
+  dem::ParticleStore grains;
+  for (std::int64_t id = 0; id < 4000; ++id)
+    grains.add(Vec3(where(rng), where(rng), where(rng)), Vec3::Zero(), Vec3::Zero(), radius(rng),
+               117, 0, id);
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    for (std::size_t j = i + 1; j < grains.size(); ++j) {
+      const double reach = grains.radius[i] + grains.radius[j] + skin;
+      expected += (grains.position[i] - grains.position[j]).squaredNorm() < reach * reach;
+    }
+  ASSERT_GT(expected, 10000u);
+  const dem::Material epp{"epp", 117, 5e6, 0.3, 0.4, 0.5, 0.0};
+  for (const bool sorted : {true, false})
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      dem::EngineSettings settings;
+      settings.dt = 1e-7;
+      settings.skin = skin;
+      settings.sort_particles = sorted;
+      dem::Engine engine(grains, {}, dem::MaterialTable({epp}, std::vector<dem::PairOverride>{}),
+                         settings);
+      engine.run(1);
+      EXPECT_EQ(engine.neighbor_stats().pairs, expected)
+          << (sorted ? "sorted" : "unsorted") << ", " << threads << " threads";
+    }
 }
 
 }  // namespace
