@@ -78,37 +78,43 @@ TEST(NeighborSearch, SortingKeepsThePhysics) {
 
 // The list holds exactly the pairs within r_i + r_j + skin, counted by brute force: sorted by
 // cell (the half stencil scanned as runs of grains) and unsorted (all 27 cells), on one thread
-// and two. Grains fill a box of about 10 cells a side, so every edge and corner of the grid is
-// visited; they may overlap, as only the list is looked at (built before any step).
+// and two, in boxes whose longest side is z, x or y. Every edge and corner of the grid is
+// visited; grains may overlap, as only the list is looked at (built
+// before any step, and no grain moves far enough in it for another).
 TEST(NeighborSearch, ListHoldsExactlyThePairsWithinReach) {
   const double skin = 0.5e-3;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> where(0.0, 0.04), radius(1.6e-3, 1.8e-3);
-  dem::ParticleStore grains;
-  for (std::int64_t id = 0; id < 4000; ++id)
-    grains.add(Vec3(where(rng), where(rng), where(rng)), Vec3::Zero(), Vec3::Zero(), radius(rng),
-               117, 0, id);
-  std::size_t expected = 0;
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    for (std::size_t j = i + 1; j < grains.size(); ++j) {
-      const double reach = grains.radius[i] + grains.radius[j] + skin;
-      expected += (grains.position[i] - grains.position[j]).squaredNorm() < reach * reach;
-    }
-  ASSERT_GT(expected, 10000u);
   const dem::Material epp{"epp", 117, 5e6, 0.3, 0.4, 0.5, 0.0};
-  for (const bool sorted : {true, false})
-    for (const int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      dem::EngineSettings settings;
-      settings.dt = 1e-7;
-      settings.skin = skin;
-      settings.sort_particles = sorted;
-      dem::Engine engine(grains, {}, dem::MaterialTable({epp}, std::vector<dem::PairOverride>{}),
-                         settings);
-      engine.run(1);
-      EXPECT_EQ(engine.neighbor_stats().pairs, expected)
-          << (sorted ? "sorted" : "unsorted") << ", " << threads << " threads";
-    }
+  for (const Vec3& box :
+       {Vec3(0.03, 0.03, 0.05), Vec3(0.06, 0.03, 0.025), Vec3(0.025, 0.06, 0.03)}) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> unit(0.0, 1.0), radius(1.6e-3, 1.8e-3);
+    dem::ParticleStore grains;
+    for (std::int64_t id = 0; id < 3000; ++id)
+      grains.add(box.cwiseProduct(Vec3(unit(rng), unit(rng), unit(rng))), Vec3::Zero(),
+                 Vec3::Zero(), radius(rng), 117, 0, id);
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < grains.size(); ++i)
+      for (std::size_t j = i + 1; j < grains.size(); ++j) {
+        const double reach = grains.radius[i] + grains.radius[j] + skin;
+        expected += (grains.position[i] - grains.position[j]).squaredNorm() < reach * reach;
+      }
+    ASSERT_GT(expected, 10000u);
+    for (const bool sorted : {true, false})
+      for (const int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        dem::EngineSettings settings;
+        settings.dt = 1e-7;
+        settings.skin = skin;
+        settings.sort_particles = sorted;
+        dem::Engine engine(grains, {}, dem::MaterialTable({epp}, std::vector<dem::PairOverride>{}),
+                           settings);
+        engine.run(1);
+        EXPECT_EQ(engine.neighbor_stats().rebuilds, 1u);
+        EXPECT_EQ(engine.neighbor_stats().pairs, expected)
+            << "box " << box.transpose() << (sorted ? ", sorted, " : ", unsorted, ") << threads
+            << " threads";
+      }
+  }
 }
 
 }  // namespace
