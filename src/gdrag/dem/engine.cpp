@@ -460,7 +460,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
       };
       const std::int64_t x_lo = std::max<std::int64_t>(cx - 1, 0);
       const std::int64_t x_end = std::min(cx + 2, nx_);  // one past the run's last cell
-      scan(i + 1, run_start(cy, cz, std::min(cx + 2, nx_)));
+      scan(i + 1, run_start(cy, cz, x_end));
       if (cy + 1 < ny_) scan(run_start(cy + 1, cz, x_lo), run_start(cy + 1, cz, x_end));
       if (cz + 1 < nz_)
         for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1);
