@@ -435,9 +435,9 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
     const std::int64_t cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.y()), 0, ny_ - 1);
     const std::int64_t cz = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.z()), 0, nz_ - 1);
     const Vec3 xi = position[i];
-    const double ri = radius[i] + skin;
+    const double ri_and_skin = radius[i] + skin;
     auto within_reach = [&](std::uint32_t j) {
-      const double reach = ri + radius[j];
+      const double reach = ri_and_skin + radius[j];
       return (xi - position[j]).squaredNorm() < reach * reach;
     };
     const std::int64_t own = cx + nx_ * (cy + ny_ * cz);
