@@ -740,6 +740,7 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
       p_.force[k] = p_.mass[k] * gravity;
       p_.torque[k].setZero();
     }
+  const std::size_t list_size = pl.partner.size();
   for (std::uint32_t i = begin; i < end; ++i) {
     const std::uint32_t first = pl.row_start[i], last = pl.row_start[i + 1];
     const bool i_awake = awake_[i] != 0;
@@ -755,44 +756,75 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
     const Vec3 xi = p_.position[i];
     const double ri = p_.radius[i];
     const MaterialId mi = p_.material[i];
-    for (std::uint32_t k = first; k < last; ++k) {
-      const std::uint32_t j = pl.partner[k];
-      if (!i_awake && !awake_[j]) continue;  // both at rest: still apart
-      const Vec3 d = xi - p_.position[j];
-      const double reach = ri + p_.radius[j];
-      const double dist2 = d.squaredNorm();
-      const double dist = dist2 < reach * reach ? std::sqrt(dist2) : reach;
-      if (dist >= reach || p_.inv_mass[i] + p_.inv_mass[j] == 0) {
-        // A pair that was apart already holds zeros (overlap 0 ⇒ no history, no force):
-        // most pairs in the list are apart, and not writing them saves memory traffic.
-        if (pl.overlap[k] != 0) {
-          pl.shear[k].setZero();
-          if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
-          pl.force[k].setZero();
-          pl.overlap[k] = 0;
+    const bool i_fixed = p_.inv_mass[i] == 0;
+    auto separate = [&](std::uint32_t k) {
+      pl.shear[k].setZero();
+      if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
+      pl.force[k].setZero();
+      pl.overlap[k] = 0;
+    };
+    // A row in chunks, each in two sweeps. The first sorts the pairs without a branch (which
+    // way a pair goes is a coin toss to the predictor): those within reach, and those that were
+    // touching and have come apart. The second evaluates the contacts found, in list order, so
+    // the sums are those of a single sweep. Pairs of two resting grains fall among the apart
+    // ones: they were apart and have not moved.
+    // The first sweep also asks the cache for what comes next: the velocities of every partner
+    // (the second sweep reads those of the contacts) and the position of the partner kAhead
+    // pairs on. The partners of the next layer of cells are otherwise fetched one miss at a time.
+    constexpr std::uint32_t kChunk = 32;
+    constexpr std::uint32_t kAhead = 32;
+    for (std::uint32_t chunk = first; chunk < last; chunk += kChunk) {
+      const std::uint32_t chunk_end = std::min(last, chunk + kChunk);
+      std::uint32_t near[kChunk], parted[kChunk];
+      double near_dist2[kChunk];
+      std::uint32_t near_count = 0, parted_count = 0;
+      for (std::uint32_t k = chunk; k < chunk_end; ++k) {
+        const std::uint32_t j = pl.partner[k];
+        const double reach = ri + p_.radius[j];
+        const double dist2 = (xi - p_.position[j]).squaredNorm();
+        const bool within = dist2 < reach * reach;
+        __builtin_prefetch(&p_.velocity[j]);
+        __builtin_prefetch(&p_.angular_velocity[j]);
+        if (k + kAhead < list_size) __builtin_prefetch(&p_.position[pl.partner[k + kAhead]]);
+        near[near_count] = k;
+        near_dist2[near_count] = dist2;
+        near_count += within;
+        parted[parted_count] = k;
+        parted_count += !within & (pl.overlap[k] != 0);
+      }
+      for (std::uint32_t n = 0; n < parted_count; ++n) separate(parted[n]);
+      for (std::uint32_t n = 0; n < near_count; ++n) {
+        const std::uint32_t k = near[n];
+        const std::uint32_t j = pl.partner[k];
+        const double reach = ri + p_.radius[j];
+        const double dist = std::sqrt(near_dist2[n]);
+        // Rounding can put the root at the reach; two fixed grains never interact.
+        if (dist >= reach || (i_fixed && p_.inv_mass[j] == 0)) {
+          if (pl.overlap[k] != 0) separate(k);
+          continue;
         }
-        continue;
+        const Vec3 d = xi - p_.position[j];
+        const ContactGeometry g = pair_geometry(i, j, d * (1.0 / dist), reach - dist);
+        ContactHistory history{pl.shear[k], Vec3::Zero()};
+        if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
+        const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
+                                                       history, advance_springs);
+        pl.shear[k] = history.shear;
+        if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
+        pl.force[k] = c.force;
+        pl.overlap[k] = g.overlap;
+        f += c.force;
+        t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
+        const Vec3 torque_j = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+        if (j < end) {
+          p_.force[j] -= c.force;
+          p_.torque[j] += torque_j;
+          touched_[j] = 1;
+        } else {
+          carry.push_back({j, -c.force, torque_j});
+        }
+        touching = true;
       }
-      const ContactGeometry g = pair_geometry(i, j, d * (1.0 / dist), reach - dist);
-      ContactHistory history{pl.shear[k], Vec3::Zero()};
-      if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
-      const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
-                                                     history, advance_springs);
-      pl.shear[k] = history.shear;
-      if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
-      pl.force[k] = c.force;
-      pl.overlap[k] = g.overlap;
-      f += c.force;
-      t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-      const Vec3 torque_j = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
-      if (j < end) {
-        p_.force[j] -= c.force;
-        p_.torque[j] += torque_j;
-        touched_[j] = 1;
-      } else {
-        carry.push_back({j, -c.force, torque_j});
-      }
-      touching = true;
     }
     if (touching) {
       p_.force[i] += f;
