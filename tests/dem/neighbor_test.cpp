@@ -78,8 +78,8 @@ TEST(NeighborSearch, SortingKeepsThePhysics) {
 
 // The list holds exactly the pairs within r_i + r_j + skin, counted by brute force: sorted by
 // cell (the half stencil scanned as runs of grains) and unsorted (all 27 cells), on one thread
-// and two, in boxes whose longest side is z, x or y. Every edge and corner of the grid is
-// visited; grains may overlap, as only the list is looked at (built
+// and two, in boxes whose longest side (the grid's slowest axis) is z, x or y. Every edge and
+// corner of the grid is visited; grains may overlap, as only the list is looked at (built
 // before any step, and no grain moves far enough in it for another).
 TEST(NeighborSearch, ListHoldsExactlyThePairsWithinReach) {
   const double skin = 0.5e-3;

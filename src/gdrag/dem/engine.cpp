@@ -345,6 +345,18 @@ void Engine::for_grain_blocks(Body&& body) {
 // ---------------------------------------------------------------------------------------------
 // Neighbour search
 
+std::array<std::int64_t, 3> Engine::cell_of_point(const Vec3& x) const {
+  const double inv = 1.0 / cell_size_;
+  const std::int64_t cells[3] = {nx_, ny_, nz_};
+  std::array<std::int64_t, 3> c;
+  for (int a = 0; a < 3; ++a) {
+    const int axis = grid_axes_[a];
+    c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>((x[axis] - grid_origin_[axis]) * inv),
+                                    0, cells[a] - 1);
+  }
+  return c;
+}
+
 std::vector<std::uint32_t> Engine::bin_grains() {
   const std::uint32_t small = small_count_;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
@@ -362,18 +374,26 @@ std::vector<std::uint32_t> Engine::bin_grains() {
   const double cells = (extent / cell_size_).array().floor().matrix().cwiseMax(Vec3::Zero()).prod();
   if (cells > max_cells) cell_size_ *= std::cbrt(cells / max_cells) * 1.01;
   grid_origin_ = lo;
-  nx_ = static_cast<std::int64_t>(extent.x() / cell_size_) + 1;
-  ny_ = static_cast<std::int64_t>(extent.y() / cell_size_) + 1;
-  nz_ = static_cast<std::int64_t>(extent.z() / cell_size_) + 1;
+  std::int64_t count[3];
+  for (int a = 0; a < 3; ++a) count[a] = static_cast<std::int64_t>(extent[a] / cell_size_) + 1;
+  // The axis with most cells varies slowest. A pair then reaches at most one layer of the other
+  // two axes ahead in the order, and a layer's grains are what the pair loop must keep in cache
+  // (in the paper's cylinder, 0.31 m wide and 0.2 m deep, the layer is two thirds of a
+  // horizontal one). Ties keep z slowest.
+  int slowest = 2;
+  for (int a : {1, 0})
+    if (count[a] > count[slowest]) slowest = a;
+  grid_axes_ = slowest == 2   ? std::array{0, 1, 2}
+               : slowest == 1 ? std::array{0, 2, 1}
+                              : std::array{1, 2, 0};
+  nx_ = count[grid_axes_[0]];
+  ny_ = count[grid_axes_[1]];
+  nz_ = count[grid_axes_[2]];
   const std::int64_t cell_count = nx_ * ny_ * nz_;
 
   std::vector<std::uint32_t> cell_of(small);
-  const double inv = 1.0 / cell_size_;
   for (std::uint32_t k = 0; k < small; ++k) {
-    const Vec3 u = (p_.position[k] - grid_origin_) * inv;
-    const std::int64_t ix = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
-    const std::int64_t iy = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.y()), 0, ny_ - 1);
-    const std::int64_t iz = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.z()), 0, nz_ - 1);
+    const auto [ix, iy, iz] = cell_of_point(p_.position[k]);
     cell_of[k] = static_cast<std::uint32_t>(ix + nx_ * (iy + ny_ * iz));
   }
   // Counting sort by cell: stable, so the order is reproducible.
@@ -420,7 +440,6 @@ void Engine::rebuild() {
 void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, const PairList& old) {
   const std::uint32_t small = small_count_;
   const double skin = settings_.skin;
-  const double inv = 1.0 / cell_size_;
   // Appends to found[0, count) the partners of grain i: the grains j > i within reach, in
   // increasing j. Sorted by cell, those are the later grains of i's own cell and the grains of
   // the 13 cells that follow it in the grid's order (a half stencil); unsorted, all 27 cells
@@ -430,10 +449,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   const double* radius = p_.radius.data();
   auto append_partners = [&](std::uint32_t i, std::vector<std::uint32_t>& found,
                              std::size_t& count) {
-    const Vec3 u = (position[i] - grid_origin_) * inv;
-    const std::int64_t cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.x()), 0, nx_ - 1);
-    const std::int64_t cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.y()), 0, ny_ - 1);
-    const std::int64_t cz = std::clamp<std::int64_t>(static_cast<std::int64_t>(u.z()), 0, nz_ - 1);
+    const auto [cx, cy, cz] = cell_of_point(position[i]);
     const Vec3 xi = position[i];
     const double ri_and_skin = radius[i] + skin;
     auto within_reach = [&](std::uint32_t j) {
@@ -589,8 +605,9 @@ void Engine::refresh_large_list(LargeList& list, const std::vector<std::uint32_t
   const std::int64_t dims[3] = {nx_, ny_, nz_};
   bool empty = small_count_ == 0;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<std::int64_t>(std::floor((x[a] - reach - grid_origin_[a]) * inv));
-    hi[a] = static_cast<std::int64_t>(std::floor((x[a] + reach - grid_origin_[a]) * inv));
+    const int axis = grid_axes_[a];
+    lo[a] = static_cast<std::int64_t>(std::floor((x[axis] - reach - grid_origin_[axis]) * inv));
+    hi[a] = static_cast<std::int64_t>(std::floor((x[axis] + reach - grid_origin_[axis]) * inv));
     // Grains beyond the grid's edge are binned in its outer cells.
     if (hi[a] < 0 || lo[a] > dims[a] - 1) {
       lo[a] = std::clamp<std::int64_t>(lo[a], 0, dims[a] - 1);

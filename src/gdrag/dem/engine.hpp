@@ -18,6 +18,7 @@
 // nothing touches it (gravity zero). Such grains are skipped until a moving grain reaches them;
 // skipping changes no bit of the result. A relaxed, quenched bed hit in microgravity is mostly
 // at rest for much of the impact.
+#include <array>
 #include <cstdint>
 #include <iosfwd>
 #include <map>
@@ -198,6 +199,8 @@ class Engine {
   void large_forces(bool advance_springs);
   template <RollingModel kRolling>
   void large_extra_forces(bool advance_springs);
+  // The cell of a point along the grid's axes (points outside go to the outer cells).
+  std::array<std::int64_t, 3> cell_of_point(const Vec3& x) const;
   [[gnu::always_inline]] ContactGeometry pair_geometry(std::uint32_t i, std::uint32_t j,
                                                        const Vec3& normal, double overlap) const;
   [[gnu::always_inline]] ContactGeometry wall_geometry(std::uint32_t i, const Vec3& normal,
@@ -217,9 +220,12 @@ class Engine {
   std::vector<Vec3> position_at_build_;
   double grain_drift_ = 0.0;  // largest grain displacement since the last rebuild
 
-  // Cell grid over the grains (valid since the last rebuild; grains are sorted by cell).
+  // Cell grid over the grains (valid since the last rebuild; grains are sorted by cell). Its
+  // axes, fastest-varying first, are the box's axes grid_axes_; nx_, ny_, nz_ count the cells
+  // along them (the slowest axis is the one with most cells, see bin_grains).
   Vec3 grid_origin_ = Vec3::Zero();
   double cell_size_ = 0.0;
+  std::array<int, 3> grid_axes_ = {0, 1, 2};
   std::int64_t nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> grid_order_;  // grain indices by cell (identity when sorted)

@@ -1,4 +1,6 @@
 // Engine::save and Engine::load: the engine's whole state in a versioned binary layout.
+#include <algorithm>
+#include <array>
 #include <cstring>
 #include <istream>
 #include <ostream>
@@ -11,8 +13,10 @@ namespace {
 
 constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'E', 'N', 'G', '1'};
 // 2: pair history split in shear, rolling; 3: no per-pair partner torques or reverse index,
-// settings gained skip_resting.
-constexpr std::uint32_t kLayoutVersion = 3;
+// settings gained skip_resting; 4: the cell grid's axis order (a layout-3 state has z slowest,
+// and is still read).
+constexpr std::uint32_t kLayoutVersion = 4;
+constexpr std::uint32_t kOldestLayoutRead = 3;
 // No vector in a state holds more elements than this; a larger count means damaged data.
 constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 34;
 
@@ -120,6 +124,7 @@ void Engine::save(std::ostream& out) const {
   w.value(grain_drift_);
   w.value(grid_origin_);
   w.value(cell_size_);
+  w.value(grid_axes_);
   w.value(nx_);
   w.value(ny_);
   w.value(nz_);
@@ -165,8 +170,9 @@ Engine Engine::load(std::istream& in) {
   if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0) fail("not a gdrag engine state");
   Reader r(in);
   const auto version = r.value<std::uint32_t>();
-  if (version != kLayoutVersion)
-    fail("engine state layout {} is not the {} this gdrag reads", version, kLayoutVersion);
+  if (version < kOldestLayoutRead || version > kLayoutVersion)
+    fail("engine state layout {} is not one this gdrag reads ({} to {})", version,
+         kOldestLayoutRead, kLayoutVersion);
   Engine e;
   e.settings_ = r.value<EngineSettings>();
   const auto material_count = r.value<std::uint64_t>();
@@ -217,6 +223,10 @@ Engine Engine::load(std::istream& in) {
   e.grain_drift_ = r.value<double>();
   e.grid_origin_ = r.value<Vec3>();
   e.cell_size_ = r.value<double>();
+  if (version >= 4) e.grid_axes_ = r.value<std::array<int, 3>>();
+  std::array<int, 3> axes = e.grid_axes_;
+  std::sort(axes.begin(), axes.end());
+  require(axes == std::array{0, 1, 2}, "cell grid axes");
   e.nx_ = r.value<std::int64_t>();
   e.ny_ = r.value<std::int64_t>();
   e.nz_ = r.value<std::int64_t>();
