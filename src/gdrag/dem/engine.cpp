@@ -785,10 +785,10 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
     // touching and have come apart. The second evaluates the contacts found, in list order, so
     // the sums are those of a single sweep. Pairs of two resting grains fall among the apart
     // ones: they were apart and have not moved.
-    // The first sweep also asks the cache for what comes next: the velocities of every partner
-    // (the second sweep reads those of the contacts) and the position and radius of the partner
-    // kAhead pairs on. The partners of the next layer of cells are otherwise fetched one miss at a
-    // time.
+    // The first sweep also asks the cache for what comes next: the velocities and inverse mass
+    // of every partner and the pair's spring (the second sweep reads those of the contacts), and
+    // the position and radius of the partner kAhead pairs on. The partners of the next layer of
+    // cells are otherwise fetched one miss at a time.
     constexpr std::uint32_t kChunk = 32;
     constexpr std::uint32_t kAhead = 32;
     for (std::uint32_t chunk = first; chunk < last; chunk += kChunk) {
@@ -803,6 +803,8 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
         const bool within = dist2 < reach * reach;
         __builtin_prefetch(&p_.velocity[j]);
         __builtin_prefetch(&p_.angular_velocity[j]);
+        __builtin_prefetch(&p_.inv_mass[j]);
+        __builtin_prefetch(&pl.shear[k]);
         if (k + kAhead < list_size) {
           __builtin_prefetch(&p_.position[pl.partner[k + kAhead]]);
           __builtin_prefetch(&p_.radius[pl.partner[k + kAhead]]);
