@@ -34,6 +34,25 @@ TEST(CheckpointTest, ARunResumedFromEitherCheckpointContinuesBitIdentically) {
             test::read_text(whole("trajectory.csv")));
 }
 
+// A bed checkpoint from before engine state layout 4 (which saves the cell grid's axis order)
+// still serves: today's gdrag continues it exactly as the gdrag that wrote it did. The fixture's
+// column is tallest along z, so both engines put z slowest at every rebuild. (The launch rebuilds
+// the lists, so this does not check the order read from the file.) How the fixture was made:
+// tests/scenario/data/layout3/impact.toml.
+TEST(CheckpointTest, ALayoutThreeCheckpointContinuesAsTheGdragThatWroteIt) {
+  const std::filesystem::path data =
+      std::filesystem::path(GDRAG_SOURCE_DIR) / "tests" / "scenario" / "data" / "layout3";
+  test::TempDir here;
+  ImpactRunOptions options;
+  options.out_dir = here.path();
+  options.threads = 2;
+  options.from_checkpoint = data / "relaxed.gdck";
+  const ImpactRunResult result =
+      run_impact(test::impact_spec_from(test::read_text(data / "impact.toml")), options);
+  ASSERT_EQ(result.stages.size(), 1u);  // the impact only
+  EXPECT_EQ(test::read_text(here / "trajectory.csv"), test::read_text(data / "trajectory.csv"));
+}
+
 TEST(CheckpointTest, PreparationTakesItsOwnStepAndCheckpointsCarryTheImpacts) {
   test::TempDir here;
   SmallImpact config;
