@@ -1,6 +1,6 @@
-// Grains at rest without contacts are skipped (EngineSettings::skip_resting): a projectile
-// enters a resting lattice at g = 0. Skipping must change no bit of the result, with one
-// thread or two.
+// Shortcuts of the step that must change no bit of the result, with one thread or two: grains
+// at rest without contacts are skipped (EngineSettings::skip_resting), and the grains' drift
+// runs inside the pair pass. A projectile enters a resting lattice.
 #include <omp.h>
 
 #include <gtest/gtest.h>
@@ -58,6 +58,39 @@ TEST(RestingGrains, SkippingThemChangesNoBit) {
     ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
     ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
     ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
+  }
+  EXPECT_GT(reference.contact_count(), 10u) << "the projectile should be pushing into the lattice";
+}
+
+// A step whose lists cannot go stale kicks and drifts the grains inside the pair pass: the same
+// arithmetic in the same order, so the same bits as the separate pass, on one thread or two.
+// The hit under gravity makes both kinds of step come up: rebuilds, large-list refreshes, and
+// steps drifted in the pass.
+TEST(DriftInPairPass, ChangesNoBit) {
+  Engine reference = resting_lattice_hit(true);
+  Engine fused = resting_lattice_hit(true);
+  reference.allow_drift_in_pair_pass(false);
+  for (Engine* engine : {&reference, &fused}) engine->set_gravity(Vec3(0, 0, -9.81));
+  omp_set_num_threads(1);
+  reference.run(3000);
+  omp_set_num_threads(2);
+  fused.run(3000);
+  omp_set_num_threads(omp_get_num_procs());
+
+  EXPECT_EQ(reference.drifts_in_pair_pass(), 0u);
+  EXPECT_GT(fused.drifts_in_pair_pass(), 1500u);
+  EXPECT_GE(fused.neighbor_stats().rebuilds, 3u);
+  EXPECT_EQ(fused.neighbor_stats().rebuilds, reference.neighbor_stats().rebuilds);
+  EXPECT_EQ(fused.neighbor_stats().large_refreshes, reference.neighbor_stats().large_refreshes);
+  const ParticleStore& a = reference.particles();
+  const ParticleStore& b = fused.particles();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a.id[k], b.id[k]);
+    ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.orientation[k].coeffs(), b.orientation[k].coeffs()) << "particle " << a.id[k];
   }
   EXPECT_GT(reference.contact_count(), 10u) << "the projectile should be pushing into the lattice";
 }

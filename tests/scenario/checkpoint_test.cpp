@@ -1,6 +1,9 @@
 #include "gdrag/scenario/checkpoint.hpp"
 
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -34,11 +37,41 @@ TEST(CheckpointTest, ARunResumedFromEitherCheckpointContinuesBitIdentically) {
             test::read_text(whole("trajectory.csv")));
 }
 
+// Compares two trajectory.csv texts: every field the same, but for the orientation's, which
+// may differ by round-off. (The quaternion's update is a sum of products, and which of them the
+// compiler fuses into a multiply-add depends on the code around it; the orientation of a
+// sphere feeds nothing back, so the dynamics stay bit for bit the same.)
+void expect_same_trajectory(const std::string& actual, const std::string& expected) {
+  std::istringstream a(actual), e(expected);
+  std::string header, expected_header;
+  std::getline(a, header);
+  std::getline(e, expected_header);
+  ASSERT_EQ(header, expected_header);
+  const std::vector<std::string> columns = test::split(header, ',');
+  std::string row, expected_row;
+  int line = 1;
+  while (std::getline(e, expected_row)) {
+    ++line;
+    ASSERT_TRUE(std::getline(a, row)) << "the trajectory ends before line " << line;
+    const std::vector<std::string> got = test::split(row, ','),
+                                   want = test::split(expected_row, ',');
+    ASSERT_EQ(got.size(), want.size()) << "line " << line;
+    for (std::size_t c = 0; c < got.size(); ++c) {
+      if (columns[c].front() == 'q')  // a unit quaternion's components: 1e-15 is some 5 ulps of 1
+        EXPECT_NEAR(std::stod(got[c]), std::stod(want[c]), 1e-15)
+            << columns[c] << ", line " << line;
+      else
+        EXPECT_EQ(got[c], want[c]) << columns[c] << ", line " << line;
+    }
+  }
+  EXPECT_FALSE(std::getline(a, row)) << "the trajectory has more lines than expected";
+}
+
 // A bed checkpoint from before engine state layout 4 (which saves the cell grid's axis order)
-// still serves: today's gdrag continues it exactly as the gdrag that wrote it did. The fixture's
-// column is tallest along z, so both engines put z slowest at every rebuild. (The launch rebuilds
-// the lists, so this does not check the order read from the file.) How the fixture was made:
-// tests/scenario/data/layout3/impact.toml.
+// still serves: today's gdrag continues it as the gdrag that wrote it did, to the bit but for
+// the orientation's round-off. The fixture's column is tallest along z, so both engines put z
+// slowest at every rebuild. (The launch rebuilds the lists, so this does not check the order
+// read from the file.) How the fixture was made: tests/scenario/data/layout3/impact.toml.
 TEST(CheckpointTest, ALayoutThreeCheckpointContinuesAsTheGdragThatWroteIt) {
   const std::filesystem::path data =
       std::filesystem::path(GDRAG_SOURCE_DIR) / "tests" / "scenario" / "data" / "layout3";
@@ -50,7 +83,8 @@ TEST(CheckpointTest, ALayoutThreeCheckpointContinuesAsTheGdragThatWroteIt) {
   const ImpactRunResult result =
       run_impact(test::impact_spec_from(test::read_text(data / "impact.toml")), options);
   ASSERT_EQ(result.stages.size(), 1u);  // the impact only
-  EXPECT_EQ(test::read_text(here / "trajectory.csv"), test::read_text(data / "trajectory.csv"));
+  expect_same_trajectory(test::read_text(here / "trajectory.csv"),
+                         test::read_text(data / "trajectory.csv"));
 }
 
 TEST(CheckpointTest, PreparationTakesItsOwnStepAndCheckpointsCarryTheImpacts) {

@@ -52,8 +52,10 @@ void add_bench_command(CLI::App& app) {
     fmt::print("gdrag bench: {} particles, {} steps after {} warm-up, {} threads, dt = {:.4g} s\n",
                r.particles, r.steps, o->warmup, r.threads, dt);
     fmt::print(
-        "  {:.3f} s wall time; {} list rebuilds, {} large-list refreshes; {} contacts at the end\n",
-        r.wall_time, r.neighbors.rebuilds, r.neighbors.large_refreshes, r.contacts);
+        "  {:.3f} s wall time; {} list rebuilds, {} large-list refreshes; {} steps drifted in the "
+        "pair pass; {} contacts at the end\n",
+        r.wall_time, r.neighbors.rebuilds, r.neighbors.large_refreshes, r.drifts_in_pair_pass,
+        r.contacts);
     fmt::print("particle-steps/s: {:.4g}\n", r.particle_steps_per_second);
   });
 }

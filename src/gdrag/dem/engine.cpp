@@ -138,6 +138,7 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, const Vec3& omega
 // Forces of the current state. As in LAMMPS' setup, the contact springs are not advanced: no
 // time passes here.
 void Engine::initialize() {
+  speed_bound_ = kUnknown;  // velocities may have been set
   std::fill(awake_.begin(), awake_.end(), 1);
   std::fill(touched_.begin(), touched_.end(), 0);
   rebuild();
@@ -159,10 +160,17 @@ void Engine::advance_to_forces(bool close_grains) {
     initialize();
     close_grains = false;  // the forces are new; the grains' velocities are whole
   }
-  kick_and_drift(close_grains);
+  // The large particles move first: they do not depend on the grains' drift, and the bound
+  // for the grains' lists needs their new positions.
+  drift_large();
+  const bool drift_in_pass = drift_in_pair_pass_allowed_ && drift_fits_lists();
+  if (drift_in_pass)
+    ++drifts_in_pair_pass_;
+  else
+    kick_and_drift(close_grains);
   time_ += settings_.dt;
   ++steps_;
-  if (2 * grain_drift_ > settings_.skin) {
+  if (!drift_in_pass && 2 * grain_drift_ > settings_.skin) {
     rebuild();
   } else {
     const std::vector<std::uint32_t> none;
@@ -174,8 +182,23 @@ void Engine::advance_to_forces(bool close_grains) {
         thread_blocks_.size() != static_cast<std::size_t>(threads_for(small_count_)) + 1)
       balance_threads();
   }
-  compute_forces();
+  compute_forces(true, {drift_in_pass, close_grains});
   kick_large();
+}
+
+// Every grain has moved at most drift_bound_ since the last rebuild; this step moves it by at
+// most dt |v(n+½)| ≤ dt (|v(n−½)| + dt |a(n)|). When that cannot call for a rebuild or a large
+// particle's refresh, the lists need not wait for the drift. (The margin covers rounding.)
+bool Engine::drift_fits_lists() const {
+  const double dt = settings_.dt;
+  const double drift = (drift_bound_ + dt * (speed_bound_ + dt * acceleration_bound_)) * (1 + 1e-9);
+  if (!(2 * drift <= settings_.skin)) return false;  // also when a bound is unknown
+  for (const LargeList& list : large_lists_) {
+    const double moved = (p_.position[list.owner] - list.built_at).norm();
+    if (!(moved + drift + list.grain_drift_at_build < large_skin_of(list.owner) * (1 - 1e-9)))
+      return false;
+  }
+  return true;
 }
 
 // Velocity Verlet's closing half kick of one particle: v(n+1) = v(n+½) + dt/2 a(n+1).
@@ -199,26 +222,39 @@ inline void Engine::close_grain(std::uint32_t k) {
 // after the grains' closing kick of the step before when it is still due (the same arithmetic
 // as two passes, in one). Keeps track of how far grains have moved since the last rebuild.
 void Engine::kick_and_drift(bool close_grains) {
-  const double dt = settings_.dt;
-  auto advance = [&](std::size_t k) {
-    kick_one(k);
-    p_.position[k] += dt * p_.velocity[k];
-  };
-  std::vector<double> farthest(threads_for(small_count_), 0.0);  // squared, per thread
+  const int threads = threads_for(small_count_);
+  std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0);  // squared, per thread
   for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
-    double far = farthest[thread];  // a local: a store through a reference would alias the arrays
-    for (std::uint32_t k = begin; k < end; ++k) {
-      if (close_grains) close_grain(k);
-      if (!awake_[k]) continue;  // at rest, no force: nothing changes (its force is gravity, 0)
-      advance(k);
-      far = std::max(far, (p_.position[k] - position_at_build_[k]).squaredNorm());
-    }
-    farthest[thread] = far;
+    drift_grains(begin, end, close_grains, farthest[thread], fastest[thread]);
   });
   grain_drift_ = std::sqrt(*std::max_element(farthest.begin(), farthest.end()));
-  // Large particles; their orientation follows q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
+  drift_bound_ = std::max(drift_bound_, grain_drift_);
+  speed_bound_ = std::sqrt(*std::max_element(fastest.begin(), fastest.end()));
+}
+
+void Engine::drift_grains(std::uint32_t begin, std::uint32_t end, bool close_grains,
+                          double& farthest_squared, double& fastest_squared) {
+  const double dt = settings_.dt;
+  // Locals: a store through a reference would alias the arrays.
+  double far = farthest_squared, fast = fastest_squared;
+  for (std::uint32_t k = begin; k < end; ++k) {
+    if (close_grains) close_grain(k);
+    if (!awake_[k]) continue;  // at rest, no force: nothing changes (its force is gravity, 0)
+    kick_one(k);
+    p_.position[k] += dt * p_.velocity[k];
+    far = std::max(far, (p_.position[k] - position_at_build_[k]).squaredNorm());
+    fast = std::max(fast, p_.velocity[k].squaredNorm());
+  }
+  farthest_squared = far;
+  fastest_squared = fast;
+}
+
+// Large particles; their orientation follows q(n+1) = exp(½ ω dt) q(n), ω in the lab frame.
+void Engine::drift_large() {
+  const double dt = settings_.dt;
   for (std::size_t k = small_count_; k < p_.size(); ++k) {
-    advance(k);
+    kick_one(k);
+    p_.position[k] += dt * p_.velocity[k];
     const Vec3& w = p_.angular_velocity[k];
     const double angle = w.norm() * dt;
     if (angle > 0) {
@@ -424,6 +460,7 @@ void Engine::rebuild() {
   // `order` is now old_of_new: the index each particle had before this rebuild.
   position_at_build_.assign(p_.position.begin(), p_.position.begin() + small_count_);
   grain_drift_ = 0.0;
+  drift_bound_ = 0.0;
   // The last list becomes the old one; the one before lends its buffers to the new list.
   std::swap(pairs_, spare_pairs_);
   build_grain_pairs(order, spare_pairs_);
@@ -688,48 +725,83 @@ inline ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal
   return g;
 }
 
-void Engine::compute_forces(bool advance_springs) {
+void Engine::compute_forces(bool advance_springs, DriftInPass drift) {
   switch (settings_.rolling) {
     case RollingModel::none:
-      return compute_forces_with<RollingModel::none>(advance_springs);
+      return compute_forces_with<RollingModel::none>(advance_springs, drift);
     case RollingModel::cdt:
-      return compute_forces_with<RollingModel::cdt>(advance_springs);
+      return compute_forces_with<RollingModel::cdt>(advance_springs, drift);
     case RollingModel::epsd:
-      return compute_forces_with<RollingModel::epsd>(advance_springs);
+      return compute_forces_with<RollingModel::epsd>(advance_springs, drift);
   }
 }
 
 // The force passes in order: grain pairs, walls, large particles. Each adds to forces and
 // torques that start from gravity alone (the pair pass sets the moving grains back to it, the
-// drift the large particles).
+// drift the large particles). Each also raises steepest, the largest |F|²/m² among the grains
+// whose force it leaves final: the bound on the next step's drift.
 template <RollingModel kRolling>
-void Engine::compute_forces_with(bool advance_springs) {
-  grain_pair_forces<kRolling>(advance_springs);
-  wall_forces<kRolling>(advance_springs);
-  large_forces<kRolling>(advance_springs);
+void Engine::compute_forces_with(bool advance_springs, DriftInPass drift) {
+  double steepest = 0.0;
+  grain_pair_forces<kRolling>(advance_springs, drift, steepest);
+  wall_forces<kRolling>(advance_springs, steepest);
+  large_forces<kRolling>(advance_springs, steepest);
   large_extra_forces<kRolling>(advance_springs);
+  acceleration_bound_ = std::sqrt(steepest);
+}
+
+double Engine::largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const {
+  double largest = 0.0;
+  for (std::uint32_t k = begin; k < end; ++k)
+    largest = std::max(largest, p_.force[k].squaredNorm() * (p_.inv_mass[k] * p_.inv_mass[k]));
+  return largest;
 }
 
 // Each thread sweeps its run of blocks in order. A block's contacts with grains of the next
 // block go to its carry list, which is added to that block once both blocks are done: right
 // away within a thread's run, after all threads for the first block of a run. Every grain thus
 // gets its own block's shares first, then its carry, whatever the number of threads.
+// With the drift in the pass, a block is kicked and drifted just before the rows of the block
+// before it, the first block of each run before any rows (the run before reads it).
 template <RollingModel kRolling>
-void Engine::grain_pair_forces(bool advance_springs) {
+void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& steepest) {
   const int threads = static_cast<int>(thread_blocks_.size()) - 1;
   carry_.resize(block_start_.size() - 1);
+  // Per thread, squared: displacement, speed, acceleration.
+  std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0), steepest_of(threads, 0.0);
+  auto drift_block = [&](int t, std::uint32_t b) {
+    drift_grains(block_start_[b], block_start_[b + 1], drift.close_grains, farthest[t], fastest[t]);
+  };
+  if (drift.wanted)
+    for_each_block(threads, [&](int t) {
+      if (thread_blocks_[t] < thread_blocks_[t + 1]) drift_block(t, thread_blocks_[t]);
+    });
   for_each_block(threads, [&](int t) {
     for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b) {
       const double start = omp_get_wtime();
+      if (drift.wanted && b + 1 < thread_blocks_[t + 1]) drift_block(t, b + 1);
       pair_rows<kRolling>(b, advance_springs);
-      if (b > thread_blocks_[t]) add_carry(b - 1);
+      if (b > thread_blocks_[t]) {
+        add_carry(b - 1);
+        steepest_of[t] = std::max(
+            steepest_of[t], largest_acceleration_squared(block_start_[b], block_start_[b + 1]));
+      }
       block_seconds_[b] += omp_get_wtime() - start;
     }
   });
   for_each_block(threads, [&](int t) {
     const std::uint32_t first = thread_blocks_[t];
-    if (first > 0 && first < thread_blocks_[t + 1]) add_carry(first - 1);
+    if (first >= thread_blocks_[t + 1]) return;
+    if (first > 0) add_carry(first - 1);
+    steepest_of[t] = std::max(
+        steepest_of[t], largest_acceleration_squared(block_start_[first], block_start_[first + 1]));
   });
+  steepest = std::max(steepest, *std::max_element(steepest_of.begin(), steepest_of.end()));
+  if (drift.wanted) {
+    grain_drift_ = std::sqrt(*std::max_element(farthest.begin(), farthest.end()));
+    drift_bound_ = std::max(drift_bound_, grain_drift_);
+    speed_bound_ = std::sqrt(*std::max_element(fastest.begin(), fastest.end()));
+  }
 }
 
 void Engine::add_carry(std::uint32_t from_block) {
@@ -858,13 +930,16 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
 }
 
 template <RollingModel kRolling>
-void Engine::wall_forces(bool advance_springs) {
+void Engine::wall_forces(bool advance_springs, double& steepest) {
   const double dt = settings_.dt;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
     WallList& list = wall_lists_[w];
     const std::int64_t count = static_cast<std::int64_t>(list.particle.size());
-#pragma omp parallel for schedule(static, 256) if (count > kParallelMinimum)
+    double steepest_here = steepest;  // a reduction needs a local
+    // clang-format off
+#pragma omp parallel for schedule(static, 256) reduction(max: steepest_here) if (count > kParallelMinimum)
+    // clang-format on
     for (std::int64_t e = 0; e < count; ++e) {
       const std::uint32_t k = list.particle[e];
       if (!awake_[k]) continue;  // at rest and apart from the wall since the last step
@@ -881,16 +956,19 @@ void Engine::wall_forces(bool advance_springs) {
                                                      g, dt, list.history[e], advance_springs);
       p_.force[k] += c.force;
       p_.torque[k] += c.rolling_torque - p_.radius[k] * c.lever_torque;
+      steepest_here =
+          std::max(steepest_here, p_.force[k].squaredNorm() * (p_.inv_mass[k] * p_.inv_mass[k]));
       touched_[k] = 1;
       list.force[e] = c.force;
       list.overlap[e] = overlap;
     }
+    steepest = steepest_here;
   }
 }
 
 // A large particle's contacts are evaluated in parallel, then applied in list order.
 template <RollingModel kRolling>
-void Engine::large_forces(bool advance_springs) {
+void Engine::large_forces(bool advance_springs, double& steepest) {
   const double dt = settings_.dt;
   for (LargeList& list : large_lists_) {
     const std::uint32_t o = list.owner;
@@ -927,6 +1005,7 @@ void Engine::large_forces(bool advance_springs) {
       p_.force[j] -= list.force[e];
       p_.torque[j] += list.partner_torque[e];
       touched_[j] = 1;
+      steepest = std::max(steepest, p_.force[j].squaredNorm() * (p_.inv_mass[j] * p_.inv_mass[j]));
     }
   }
 }

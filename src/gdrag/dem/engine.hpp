@@ -18,9 +18,15 @@
 // nothing touches it (gravity zero). Such grains are skipped until a moving grain reaches them;
 // skipping changes no bit of the result. A relaxed, quenched bed hit in microgravity is mostly
 // at rest for much of the impact.
+//
+// The grains' kick and drift: a step that can rebuild no list (bounded from the last drift's
+// fastest grain and the last forces' largest acceleration) kicks and drifts the grains inside
+// the pair pass, each block just before the rows that read it, instead of in a pass of its own
+// over all grains. The arithmetic and its order are the same either way.
 #include <array>
 #include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <map>
 #include <type_traits>
 #include <utility>
@@ -84,6 +90,9 @@ class Engine {
   std::uint64_t run_watching(std::uint64_t steps, AfterStep&& after_step);
   // Rebuilds the neighbour lists now (they rebuild themselves when needed; for benchmarks).
   void rebuild_neighbors() { rebuild(); }
+  // Whether a step may kick and drift the grains inside the pair pass (see the top of this
+  // file; on by default). Either way gives the same bits: the switch is for tests and timings.
+  void allow_drift_in_pair_pass(bool allowed) { drift_in_pair_pass_allowed_ = allowed; }
 
   double time() const { return time_; }
   std::uint64_t steps_done() const { return steps_; }
@@ -115,6 +124,8 @@ class Engine {
   EnergyReport energy() const;
   Vec3 momentum() const;
   const NeighborStats& neighbor_stats() const { return stats_; }
+  // Steps since construction or loading whose grain drift ran inside the pair pass.
+  std::uint64_t drifts_in_pair_pass() const { return drifts_in_pair_pass_; }
   // Grains skipped by the last step: at rest and free of contacts (see the top of this file).
   std::size_t resting_count() const;
   // Force on a particle from the last force evaluation: all of it, or its contacts' share only.
@@ -160,6 +171,13 @@ class Engine {
   // only. close_grains: first give the grains the previous step's closing half kick.
   void advance_to_forces(bool close_grains);
   void kick_and_drift(bool close_grains);
+  // The kick and drift of grains [begin, end) (with the closing kick of the step before when
+  // close_grains); raises the running maxima of displacement² and speed².
+  void drift_grains(std::uint32_t begin, std::uint32_t end, bool close_grains,
+                    double& farthest_squared, double& fastest_squared);
+  void drift_large();
+  // Whether no neighbour list can go stale in this step's drift (see the top of this file).
+  bool drift_fits_lists() const;
   void kick_grains();
   void kick_large();
   void kick_one(std::size_t k);
@@ -185,18 +203,25 @@ class Engine {
   void for_grain_blocks(Body&& body);
   // The large particles' forces and torques back to their start: gravity alone.
   void reset_large_forces();
-  void compute_forces(bool advance_springs = true);
+  // With drift.wanted, the grains are kicked and drifted inside the pair pass.
+  struct DriftInPass {  // {} (no drift) by default
+    bool wanted;
+    bool close_grains;
+  };
+  void compute_forces(bool advance_springs = true, DriftInPass drift = {});
   template <RollingModel kRolling>
-  void compute_forces_with(bool advance_springs);
+  void compute_forces_with(bool advance_springs, DriftInPass drift);
+  // Largest |F|/m over grains [begin, end), squared.
+  double largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const;
   template <RollingModel kRolling>
-  void grain_pair_forces(bool advance_springs);
+  void grain_pair_forces(bool advance_springs, DriftInPass drift, double& steepest);
   template <RollingModel kRolling>
   void pair_rows(std::uint32_t block, bool advance_springs);
   void add_carry(std::uint32_t from_block);
   template <RollingModel kRolling>
-  void wall_forces(bool advance_springs);
+  void wall_forces(bool advance_springs, double& steepest);
   template <RollingModel kRolling>
-  void large_forces(bool advance_springs);
+  void large_forces(bool advance_springs, double& steepest);
   template <RollingModel kRolling>
   void large_extra_forces(bool advance_springs);
   // The cell of a point along the grid's axes (points outside go to the outer cells).
@@ -218,7 +243,17 @@ class Engine {
   double smallest_radius_ = 0.0;
   double max_small_radius_ = 0.0;
   std::vector<Vec3> position_at_build_;
-  double grain_drift_ = 0.0;  // largest grain displacement since the last rebuild
+  double grain_drift_ = 0.0;  // largest displacement since the last rebuild of a grain that moved
+  // in the last step
+  // Bounds for drift_fits_lists() (infinite: unknown, as after loading or a change of state):
+  // every grain's displacement since the last rebuild, the grains' speeds after the last drift,
+  // and their accelerations in the last force evaluation.
+  static constexpr double kUnknown = std::numeric_limits<double>::infinity();
+  double drift_bound_ = kUnknown;
+  double speed_bound_ = kUnknown;
+  double acceleration_bound_ = kUnknown;
+  bool drift_in_pair_pass_allowed_ = true;
+  std::uint64_t drifts_in_pair_pass_ = 0;
 
   // Cell grid over the grains (valid since the last rebuild; grains are sorted by cell). Its
   // axes, fastest-varying first, are the box's axes grid_axes_; nx_, ny_, nz_ count the cells

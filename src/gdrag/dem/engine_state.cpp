@@ -17,6 +17,10 @@ constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'E', 'N', 'G', '1'};
 // and is still read).
 constexpr std::uint32_t kLayoutVersion = 4;
 constexpr std::uint32_t kOldestLayoutRead = 3;
+// Structs written as their bytes: a change of their size changes the layout (and needs a new
+// kLayoutVersion, with the old one still read where it can be).
+static_assert(sizeof(EngineSettings) == 64, "EngineSettings changed: see kLayoutVersion");
+static_assert(sizeof(NeighborStats) == 24, "NeighborStats changed: see kLayoutVersion");
 // No vector in a state holds more elements than this; a larger count means damaged data.
 constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 34;
 

@@ -46,6 +46,7 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
   result.threads = omp_get_max_threads();
   engine.run(warmup);
   const dem::NeighborStats before = engine.neighbor_stats();
+  const std::uint64_t drifts_before = engine.drifts_in_pair_pass();
   const auto start = std::chrono::steady_clock::now();
   engine.run(steps);
   result.wall_time =
@@ -57,6 +58,7 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
   result.neighbors = engine.neighbor_stats();
   result.neighbors.rebuilds -= before.rebuilds;
   result.neighbors.large_refreshes -= before.large_refreshes;
+  result.drifts_in_pair_pass = engine.drifts_in_pair_pass() - drifts_before;
   result.contacts = engine.contact_count();
   return result;
 }

@@ -35,6 +35,7 @@ struct BenchResult {
   double wall_time = 0.0;
   double particle_steps_per_second = 0.0;
   dem::NeighborStats neighbors;
+  std::uint64_t drifts_in_pair_pass = 0;  // timed steps that drifted the grains in the pair pass
   std::size_t contacts = 0;
 };
 
