@@ -750,10 +750,13 @@ void Engine::compute_forces_with(bool advance_springs, DriftInPass drift) {
   acceleration_bound_ = std::sqrt(steepest);
 }
 
+// Only grains the next step will kick count: a resting grain that nothing touched stays put
+// (and its force lines stay out of the cache).
 double Engine::largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const {
   double largest = 0.0;
   for (std::uint32_t k = begin; k < end; ++k)
-    largest = std::max(largest, p_.force[k].squaredNorm() * (p_.inv_mass[k] * p_.inv_mass[k]));
+    if (awake_[k] | touched_[k])
+      largest = std::max(largest, p_.force[k].squaredNorm() * (p_.inv_mass[k] * p_.inv_mass[k]));
   return largest;
 }
 

@@ -211,7 +211,7 @@ class Engine {
   void compute_forces(bool advance_springs = true, DriftInPass drift = {});
   template <RollingModel kRolling>
   void compute_forces_with(bool advance_springs, DriftInPass drift);
-  // Largest |F|/m over grains [begin, end), squared.
+  // Largest |F|/m over the grains in [begin, end) that the next step kicks, squared.
   double largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const;
   template <RollingModel kRolling>
   void grain_pair_forces(bool advance_springs, DriftInPass drift, double& steepest);
