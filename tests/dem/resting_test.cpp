@@ -35,6 +35,17 @@ Engine resting_lattice_hit(bool skip_resting) {
                 settings);
 }
 
+// The same particles in the same order with the same positions, velocities and spins, bit for bit.
+void expect_same_motion(const ParticleStore& a, const ParticleStore& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a.id[k], b.id[k]);
+    ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
+  }
+}
+
 TEST(RestingGrains, SkippingThemChangesNoBit) {
   omp_set_num_threads(1);
   Engine reference = resting_lattice_hit(false);
@@ -50,15 +61,7 @@ TEST(RestingGrains, SkippingThemChangesNoBit) {
   skipping.run(1500);
   omp_set_num_threads(omp_get_num_procs());
 
-  const ParticleStore& a = reference.particles();
-  const ParticleStore& b = skipping.particles();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(a.id[k], b.id[k]);
-    ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
-    ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
-    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
-  }
+  expect_same_motion(reference.particles(), skipping.particles());
   EXPECT_GT(reference.contact_count(), 10u) << "the projectile should be pushing into the lattice";
 }
 
@@ -84,14 +87,9 @@ TEST(DriftInPairPass, ChangesNoBit) {
   EXPECT_EQ(fused.neighbor_stats().large_refreshes, reference.neighbor_stats().large_refreshes);
   const ParticleStore& a = reference.particles();
   const ParticleStore& b = fused.particles();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(a.id[k], b.id[k]);
-    ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
-    ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
-    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
+  expect_same_motion(a, b);
+  for (std::size_t k = 0; k < a.size(); ++k)
     ASSERT_EQ(a.orientation[k].coeffs(), b.orientation[k].coeffs()) << "particle " << a.id[k];
-  }
   EXPECT_GT(reference.contact_count(), 10u) << "the projectile should be pushing into the lattice";
 }
 

@@ -220,7 +220,8 @@ inline void Engine::close_grain(std::uint32_t k) {
 
 // The opening half of velocity Verlet: v(n+½) = v(n) + dt/2 a(n), x(n+1) = x(n) + dt v(n+½),
 // after the grains' closing kick of the step before when it is still due (the same arithmetic
-// as two passes, in one). Keeps track of how far grains have moved since the last rebuild.
+// as two passes, in one). Keeps track of how far grains have moved since the last rebuild and
+// of how fast they go.
 void Engine::kick_and_drift(bool close_grains) {
   const int threads = threads_for(small_count_);
   std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0);  // squared, per thread

@@ -243,8 +243,8 @@ class Engine {
   double smallest_radius_ = 0.0;
   double max_small_radius_ = 0.0;
   std::vector<Vec3> position_at_build_;
-  double grain_drift_ = 0.0;  // largest displacement since the last rebuild of a grain that moved
-  // in the last step
+  // The largest displacement since the last rebuild among the grains that moved in the last step.
+  double grain_drift_ = 0.0;
   // Bounds for drift_fits_lists() (infinite: unknown, as after loading or a change of state):
   // every grain's displacement since the last rebuild, the grains' speeds after the last drift,
   // and their accelerations in the last force evaluation.
