@@ -228,6 +228,10 @@ void Engine::kick_and_drift(bool close_grains) {
   for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
     drift_grains(begin, end, close_grains, farthest[thread], fastest[thread]);
   });
+  finish_drift(farthest, fastest);
+}
+
+void Engine::finish_drift(const std::vector<double>& farthest, const std::vector<double>& fastest) {
   grain_drift_ = std::sqrt(*std::max_element(farthest.begin(), farthest.end()));
   drift_bound_ = std::max(drift_bound_, grain_drift_);
   speed_bound_ = std::sqrt(*std::max_element(fastest.begin(), fastest.end()));
@@ -756,8 +760,7 @@ void Engine::compute_forces_with(bool advance_springs, DriftInPass drift) {
 double Engine::largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const {
   double largest = 0.0;
   for (std::uint32_t k = begin; k < end; ++k)
-    if (awake_[k] | touched_[k])
-      largest = std::max(largest, p_.force[k].squaredNorm() * (p_.inv_mass[k] * p_.inv_mass[k]));
+    if (awake_[k] | touched_[k]) largest = std::max(largest, acceleration_squared(k));
   return largest;
 }
 
@@ -801,11 +804,7 @@ void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& 
         steepest_of[t], largest_acceleration_squared(block_start_[first], block_start_[first + 1]));
   });
   steepest = std::max(steepest, *std::max_element(steepest_of.begin(), steepest_of.end()));
-  if (drift.wanted) {
-    grain_drift_ = std::sqrt(*std::max_element(farthest.begin(), farthest.end()));
-    drift_bound_ = std::max(drift_bound_, grain_drift_);
-    speed_bound_ = std::sqrt(*std::max_element(fastest.begin(), fastest.end()));
-  }
+  if (drift.wanted) finish_drift(farthest, fastest);
 }
 
 void Engine::add_carry(std::uint32_t from_block) {
@@ -960,8 +959,7 @@ void Engine::wall_forces(bool advance_springs, double& steepest) {
                                                      g, dt, list.history[e], advance_springs);
       p_.force[k] += c.force;
       p_.torque[k] += c.rolling_torque - p_.radius[k] * c.lever_torque;
-      steepest_here =
-          std::max(steepest_here, p_.force[k].squaredNorm() * (p_.inv_mass[k] * p_.inv_mass[k]));
+      steepest_here = std::max(steepest_here, acceleration_squared(k));
       touched_[k] = 1;
       list.force[e] = c.force;
       list.overlap[e] = overlap;
@@ -1009,7 +1007,7 @@ void Engine::large_forces(bool advance_springs, double& steepest) {
       p_.force[j] -= list.force[e];
       p_.torque[j] += list.partner_torque[e];
       touched_[j] = 1;
-      steepest = std::max(steepest, p_.force[j].squaredNorm() * (p_.inv_mass[j] * p_.inv_mass[j]));
+      steepest = std::max(steepest, acceleration_squared(j));
     }
   }
 }

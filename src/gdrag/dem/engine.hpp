@@ -175,6 +175,8 @@ class Engine {
   // close_grains); raises the running maxima of displacement² and speed².
   void drift_grains(std::uint32_t begin, std::uint32_t end, bool close_grains,
                     double& farthest_squared, double& fastest_squared);
+  // The drift's maxima (squared, per thread) into grain_drift_, drift_bound_ and speed_bound_.
+  void finish_drift(const std::vector<double>& farthest, const std::vector<double>& fastest);
   void drift_large();
   // Whether no neighbour list can go stale in this step's drift (see the top of this file).
   bool drift_fits_lists() const;
@@ -211,6 +213,10 @@ class Engine {
   void compute_forces(bool advance_springs = true, DriftInPass drift = {});
   template <RollingModel kRolling>
   void compute_forces_with(bool advance_springs, DriftInPass drift);
+  // |F|²/m² of grain k from the forces now.
+  double acceleration_squared(std::uint32_t k) const {
+    return p_.force[k].squaredNorm() * (p_.inv_mass[k] * p_.inv_mass[k]);
+  }
   // Largest |F|/m over the grains in [begin, end) that the next step kicks, squared.
   double largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const;
   template <RollingModel kRolling>
