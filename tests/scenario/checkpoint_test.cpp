@@ -1,5 +1,7 @@
 #include "gdrag/scenario/checkpoint.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -37,10 +39,12 @@ TEST(CheckpointTest, ARunResumedFromEitherCheckpointContinuesBitIdentically) {
             test::read_text(whole("trajectory.csv")));
 }
 
-// Compares two trajectory.csv texts: every field the same, but for the orientation's, which
-// may differ by round-off. (The quaternion's update is a sum of products, and which of them the
-// compiler fuses into a multiply-add depends on the code around it; the orientation of a
-// sphere feeds nothing back, so the dynamics stay bit for bit the same.)
+// Compares two trajectory.csv texts of the same run by two builds of gdrag: each column to
+// 1e-8 of its largest magnitude. Which products the compiler fuses into multiply-adds moves
+// the last bit of contact forces whenever the code around them changes, as does the order in
+// which a grain's shares are summed, and a granular flow amplifies such round-off: the flat
+// pair sweep (engine.cpp) moved the layout-3 fixture's run by 1e-10 of a column at most. A
+// state read wrongly (a lost spring, a grain out of place) moves it by far more.
 void expect_same_trajectory(const std::string& actual, const std::string& expected) {
   std::istringstream a(actual), e(expected);
   std::string header, expected_header;
@@ -48,30 +52,35 @@ void expect_same_trajectory(const std::string& actual, const std::string& expect
   std::getline(e, expected_header);
   ASSERT_EQ(header, expected_header);
   const std::vector<std::string> columns = test::split(header, ',');
-  std::string row, expected_row;
-  int line = 1;
-  while (std::getline(e, expected_row)) {
-    ++line;
-    ASSERT_TRUE(std::getline(a, row)) << "the trajectory ends before line " << line;
-    const std::vector<std::string> got = test::split(row, ','),
-                                   want = test::split(expected_row, ',');
-    ASSERT_EQ(got.size(), want.size()) << "line " << line;
-    for (std::size_t c = 0; c < got.size(); ++c) {
-      if (columns[c].front() == 'q')  // a unit quaternion's components: 1e-15 is some 5 ulps of 1
-        EXPECT_NEAR(std::stod(got[c]), std::stod(want[c]), 1e-15)
-            << columns[c] << ", line " << line;
-      else
-        EXPECT_EQ(got[c], want[c]) << columns[c] << ", line " << line;
-    }
+  std::vector<std::vector<double>> got, want;
+  std::string row;
+  while (std::getline(e, row)) {
+    want.emplace_back();
+    for (const std::string& field : test::split(row, ',')) want.back().push_back(std::stod(field));
+    ASSERT_EQ(want.back().size(), columns.size()) << "expected line " << want.size() + 1;
   }
-  EXPECT_FALSE(std::getline(a, row)) << "the trajectory has more lines than expected";
+  while (std::getline(a, row)) {
+    got.emplace_back();
+    for (const std::string& field : test::split(row, ',')) got.back().push_back(std::stod(field));
+    ASSERT_EQ(got.back().size(), columns.size()) << "line " << got.size() + 1;
+  }
+  ASSERT_EQ(got.size(), want.size()) << "rows";
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    double largest = 0;
+    for (const std::vector<double>& r : want) largest = std::max(largest, std::abs(r[c]));
+    std::size_t worst = 0;
+    for (std::size_t r = 0; r < want.size(); ++r)
+      if (std::abs(got[r][c] - want[r][c]) > std::abs(got[worst][c] - want[worst][c])) worst = r;
+    EXPECT_NEAR(got[worst][c], want[worst][c], 1e-8 * largest)
+        << columns[c] << ", line " << worst + 2 << " (the farthest)";
+  }
 }
 
 // A bed checkpoint from before engine state layout 4 (which saves the cell grid's axis order)
-// still serves: today's gdrag continues it as the gdrag that wrote it did, to the bit but for
-// the orientation's round-off. The fixture's column is tallest along z, so both engines put z
-// slowest at every rebuild. (The launch rebuilds the lists, so this does not check the order
-// read from the file.) How the fixture was made: tests/scenario/data/layout3/impact.toml.
+// still serves: today's gdrag continues it as the gdrag that wrote it did, to round-off (see
+// above). The fixture's column is tallest along z, so both engines put z slowest at every
+// rebuild. (The launch rebuilds the lists, so this does not check the order read from the
+// file.) How the fixture was made: tests/scenario/data/layout3/impact.toml.
 TEST(CheckpointTest, ALayoutThreeCheckpointContinuesAsTheGdragThatWroteIt) {
   const std::filesystem::path data =
       std::filesystem::path(GDRAG_SOURCE_DIR) / "tests" / "scenario" / "data" / "layout3";

@@ -570,11 +570,13 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   pairs_.rolling.resize(epsd ? total : 0);
   pairs_.force.resize(total);
   pairs_.overlap.resize(total);
+  pairs_.owner.resize(total);
   const bool has_old = !old.partner.empty();
   for_each_block(blocks, [&](int b) {
     const std::uint32_t begin = block_begin(b), end = block_begin(b + 1);
     std::copy(search_buffers_[b].begin(), search_buffers_[b].end(),
               pairs_.partner.begin() + pairs_.row_start[begin]);
+    pairs_.set_owners(begin, end);
     for (std::uint32_t i = begin; i < end; ++i)
       for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
         pairs_.shear[q].setZero();
@@ -594,7 +596,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
         const double sign = a < c ? 1.0 : -1.0;
         pairs_.shear[q] = sign * old.shear[found];
         if (epsd) pairs_.rolling[q] = sign * old.rolling[found];
-        // The overlap comes along as the marker of a contact (see pair_rows).
+        // The overlap comes along as the marker of a contact (see block_pair_forces).
         pairs_.overlap[q] = old.overlap[found];
       }
   });
@@ -787,7 +789,7 @@ void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& 
     for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b) {
       const double start = omp_get_wtime();
       if (drift.wanted && b + 1 < thread_blocks_[t + 1]) drift_block(t, b + 1);
-      pair_rows<kRolling>(b, advance_springs);
+      block_pair_forces<kRolling>(b, advance_springs);
       if (b > thread_blocks_[t]) {
         add_carry(b - 1);
         steepest_of[t] = std::max(
@@ -815,10 +817,22 @@ void Engine::add_carry(std::uint32_t from_block) {
   }
 }
 
-// The rows of one block: each pair's force and torques go to both of its grains (or, for a
+// The pairs of one block: each pair's force and torques go to both of its grains (or, for a
 // grain of the next block, to the block's carry list).
+//
+// The block's rows are swept as one flat list of pairs (each knows its row's grain), in chunks,
+// each in two sweeps. The first sorts the pairs without a branch (which way a pair goes is a
+// coin toss to the predictor): those within reach, and those that were touching and have come
+// apart. The second evaluates the contacts found, in list order, adding each share to its grain
+// at once. Sweeps per row, with sums per row, took 15 % longer: a row holds about four pairs and
+// one contact, and every loop over so few ends in a mispredicted exit. Pairs of two resting
+// grains fall among the apart ones: they were apart and have not moved.
+// The first sweep also asks the cache for what comes next: the velocities and inverse mass of
+// every partner and the pair's spring (the second sweep reads those of the contacts), and the
+// position and radius of the partner kAhead pairs on. The partners of the next layer of cells are
+// otherwise fetched one miss at a time.
 template <RollingModel kRolling>
-void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
+void Engine::block_pair_forces(std::uint32_t block, bool advance_springs) {
   const double dt = settings_.dt;
   PairList& pl = pairs_;
   const std::uint32_t begin = block_start_[block], end = block_start_[block + 1];
@@ -832,102 +846,75 @@ void Engine::pair_rows(std::uint32_t block, bool advance_springs) {
       p_.force[k] = p_.mass[k] * gravity;
       p_.torque[k].setZero();
     }
+  auto separate = [&](std::uint32_t k) {
+    pl.shear[k].setZero();
+    if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
+    pl.force[k].setZero();
+    pl.overlap[k] = 0;
+  };
+  const std::uint32_t* owner = pl.owner.data();
+  const std::uint32_t* partner = pl.partner.data();
   const std::size_t list_size = pl.partner.size();
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const std::uint32_t first = pl.row_start[i], last = pl.row_start[i + 1];
-    const bool i_awake = awake_[i] != 0;
-    if (!i_awake) {
-      // At rest and apart from everything: only a moving partner can change its pairs.
-      std::uint32_t k = first;
-      while (k < last && !awake_[pl.partner[k]]) ++k;
-      if (k == last) continue;
-    }
-    Vec3 f = Vec3::Zero();
-    Vec3 t = Vec3::Zero();
-    bool touching = false;
-    const Vec3 xi = p_.position[i];
-    const double ri = p_.radius[i];
-    const MaterialId mi = p_.material[i];
-    const bool i_fixed = p_.inv_mass[i] == 0;
-    auto separate = [&](std::uint32_t k) {
-      pl.shear[k].setZero();
-      if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
-      pl.force[k].setZero();
-      pl.overlap[k] = 0;
-    };
-    // A row in chunks, each in two sweeps. The first sorts the pairs without a branch (which
-    // way a pair goes is a coin toss to the predictor): those within reach, and those that were
-    // touching and have come apart. The second evaluates the contacts found, in list order, so
-    // the sums are those of a single sweep. Pairs of two resting grains fall among the apart
-    // ones: they were apart and have not moved.
-    // The first sweep also asks the cache for what comes next: the velocities and inverse mass
-    // of every partner and the pair's spring (the second sweep reads those of the contacts), and
-    // the position and radius of the partner kAhead pairs on. The partners of the next layer of
-    // cells are otherwise fetched one miss at a time.
-    constexpr std::uint32_t kChunk = 32;
-    constexpr std::uint32_t kAhead = 32;
-    for (std::uint32_t chunk = first; chunk < last; chunk += kChunk) {
-      const std::uint32_t chunk_end = std::min(last, chunk + kChunk);
-      std::uint32_t near[kChunk], parted[kChunk];
-      double near_dist2[kChunk];
-      std::uint32_t near_count = 0, parted_count = 0;
-      for (std::uint32_t k = chunk; k < chunk_end; ++k) {
-        const std::uint32_t j = pl.partner[k];
-        const double reach = ri + p_.radius[j];
-        const double dist2 = (xi - p_.position[j]).squaredNorm();
-        const bool within = dist2 < reach * reach;
-        __builtin_prefetch(&p_.velocity[j]);
-        __builtin_prefetch(&p_.angular_velocity[j]);
-        __builtin_prefetch(&p_.inv_mass[j]);
-        __builtin_prefetch(&pl.shear[k]);
-        if (k + kAhead < list_size) {
-          __builtin_prefetch(&p_.position[pl.partner[k + kAhead]]);
-          __builtin_prefetch(&p_.radius[pl.partner[k + kAhead]]);
-        }
-        near[near_count] = k;
-        near_dist2[near_count] = dist2;
-        near_count += within;
-        parted[parted_count] = k;
-        parted_count += !within & (pl.overlap[k] != 0);
+  const std::uint32_t pairs_end = pl.row_start[end];
+  constexpr std::uint32_t kChunk = 64;
+  constexpr std::uint32_t kAhead = 32;
+  for (std::uint32_t chunk = pl.row_start[begin]; chunk < pairs_end; chunk += kChunk) {
+    const std::uint32_t chunk_end = std::min(pairs_end, chunk + kChunk);
+    std::uint32_t near[kChunk], parted[kChunk];
+    double near_dist2[kChunk];
+    std::uint32_t near_count = 0, parted_count = 0;
+    for (std::uint32_t k = chunk; k < chunk_end; ++k) {
+      const std::uint32_t i = owner[k], j = partner[k];
+      const double reach = p_.radius[i] + p_.radius[j];
+      const double dist2 = (p_.position[i] - p_.position[j]).squaredNorm();
+      const bool within = dist2 < reach * reach;
+      __builtin_prefetch(&p_.velocity[j]);
+      __builtin_prefetch(&p_.angular_velocity[j]);
+      __builtin_prefetch(&p_.inv_mass[j]);
+      __builtin_prefetch(&pl.shear[k]);
+      if (k + kAhead < list_size) {
+        __builtin_prefetch(&p_.position[partner[k + kAhead]]);
+        __builtin_prefetch(&p_.radius[partner[k + kAhead]]);
       }
-      for (std::uint32_t n = 0; n < parted_count; ++n) separate(parted[n]);
-      for (std::uint32_t n = 0; n < near_count; ++n) {
-        const std::uint32_t k = near[n];
-        const std::uint32_t j = pl.partner[k];
-        const double reach = ri + p_.radius[j];
-        const double dist = std::sqrt(near_dist2[n]);
-        // Rounding can put the root at the reach; two fixed grains never interact.
-        if (dist >= reach || (i_fixed && p_.inv_mass[j] == 0)) {
-          if (pl.overlap[k] != 0) separate(k);
-          continue;
-        }
-        const Vec3 d = xi - p_.position[j];
-        const ContactGeometry g = pair_geometry(i, j, d * (1.0 / dist), reach - dist);
-        ContactHistory history{pl.shear[k], Vec3::Zero()};
-        if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
-        const ContactForce c = hertz_mindlin<kRolling>(materials_.pair(mi, p_.material[j]), g, dt,
-                                                       history, advance_springs);
-        pl.shear[k] = history.shear;
-        if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
-        pl.force[k] = c.force;
-        pl.overlap[k] = g.overlap;
-        f += c.force;
-        t += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-        const Vec3 torque_j = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
-        if (j < end) {
-          p_.force[j] -= c.force;
-          p_.torque[j] += torque_j;
-          touched_[j] = 1;
-        } else {
-          carry.push_back({j, -c.force, torque_j});
-        }
-        touching = true;
-      }
+      near[near_count] = k;
+      near_dist2[near_count] = dist2;
+      near_count += within;
+      parted[parted_count] = k;
+      parted_count += !within & (pl.overlap[k] != 0);
     }
-    if (touching) {
-      p_.force[i] += f;
-      p_.torque[i] += t;
+    for (std::uint32_t n = 0; n < parted_count; ++n) separate(parted[n]);
+    for (std::uint32_t n = 0; n < near_count; ++n) {
+      const std::uint32_t k = near[n];
+      const std::uint32_t i = owner[k], j = partner[k];
+      const double ri = p_.radius[i];
+      const double reach = ri + p_.radius[j];
+      const double dist = std::sqrt(near_dist2[n]);
+      // Rounding can put the root at the reach; two fixed grains never interact.
+      if (dist >= reach || (p_.inv_mass[i] == 0 && p_.inv_mass[j] == 0)) {
+        if (pl.overlap[k] != 0) separate(k);
+        continue;
+      }
+      const Vec3 d = p_.position[i] - p_.position[j];
+      const ContactGeometry g = pair_geometry(i, j, d * (1.0 / dist), reach - dist);
+      ContactHistory history{pl.shear[k], Vec3::Zero()};
+      if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
+      const ContactForce c = hertz_mindlin<kRolling>(
+          materials_.pair(p_.material[i], p_.material[j]), g, dt, history, advance_springs);
+      pl.shear[k] = history.shear;
+      if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
+      pl.force[k] = c.force;
+      pl.overlap[k] = g.overlap;
+      p_.force[i] += c.force;
+      p_.torque[i] += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
       touched_[i] = 1;
+      const Vec3 torque_j = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
+      if (j < end) {
+        p_.force[j] -= c.force;
+        p_.torque[j] += torque_j;
+        touched_[j] = 1;
+      } else {
+        carry.push_back({j, -c.force, torque_j});
+      }
     }
   }
 }

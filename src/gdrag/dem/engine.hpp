@@ -143,6 +143,12 @@ class Engine {
  private:
   struct PairList {  // half list in compressed rows: pairs (i, partner[k] > i) for k in row i
     std::vector<std::uint32_t> row_start, partner;
+    std::vector<std::uint32_t> owner;  // the grain of each pair's row (follows from row_start)
+    // Sets owner for the rows [begin, end) (owner sized already).
+    void set_owners(std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t i = begin; i < end; ++i)
+        std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], i);
+    }
     // Contact history, split so that a step streams only what its law uses: the tangential
     // springs always, the rolling springs only with EPSD rolling (else empty).
     std::vector<Vec3> shear, rolling;
@@ -222,7 +228,7 @@ class Engine {
   template <RollingModel kRolling>
   void grain_pair_forces(bool advance_springs, DriftInPass drift, double& steepest);
   template <RollingModel kRolling>
-  void pair_rows(std::uint32_t block, bool advance_springs);
+  void block_pair_forces(std::uint32_t block, bool advance_springs);
   void add_carry(std::uint32_t from_block);
   template <RollingModel kRolling>
   void wall_forces(bool advance_springs, double& steepest);

@@ -262,6 +262,8 @@ Engine Engine::load(std::istream& in) {
     for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
       require(pl.partner[k] > i && pl.partner[k] < e.small_count_, "pair partners");
   }
+  pl.owner.resize(total);
+  pl.set_owners(0, e.small_count_);
   const auto large_count = r.value<std::uint64_t>();
   require(large_count == n - e.small_count_, "large particles");
   for (std::uint64_t q = 0; q < large_count; ++q) {
