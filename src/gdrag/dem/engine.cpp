@@ -571,34 +571,38 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
   pairs_.force.resize(total);
   pairs_.overlap.resize(total);
   pairs_.owner.resize(total);
-  const bool has_old = !old.partner.empty();
   for_each_block(blocks, [&](int b) {
     const std::uint32_t begin = block_begin(b), end = block_begin(b + 1);
     std::copy(search_buffers_[b].begin(), search_buffers_[b].end(),
               pairs_.partner.begin() + pairs_.row_start[begin]);
     pairs_.set_owners(begin, end);
-    for (std::uint32_t i = begin; i < end; ++i)
-      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
-        pairs_.shear[q].setZero();
-        if (epsd) pairs_.rolling[q].setZero();
-        pairs_.force[q].setZero();
-        pairs_.overlap[q] = 0.0;
-        if (!has_old) continue;
-        // Carry the contact history over: the pair was stored under the lower old index.
-        const std::uint32_t a = old_of_new[i];
-        const std::uint32_t c = old_of_new[pairs_.partner[q]];
-        const std::uint32_t owner = std::min(a, c);
-        if (owner >= old.row_start.size() - 1) continue;
-        const std::uint32_t found = find_sorted(old.partner, old.row_start[owner],
-                                                old.row_start[owner + 1], std::max(a, c));
-        if (found == kNone) continue;
-        // Seen from the other grain, every displacement changes sign.
-        const double sign = a < c ? 1.0 : -1.0;
-        pairs_.shear[q] = sign * old.shear[found];
-        if (epsd) pairs_.rolling[q] = sign * old.rolling[found];
-        // The overlap comes along as the marker of a contact (see block_pair_forces).
-        pairs_.overlap[q] = old.overlap[found];
-      }
+    const std::ptrdiff_t from = pairs_.row_start[begin], to = pairs_.row_start[end];
+    std::fill(pairs_.shear.begin() + from, pairs_.shear.begin() + to, Vec3::Zero());
+    if (epsd) std::fill(pairs_.rolling.begin() + from, pairs_.rolling.begin() + to, Vec3::Zero());
+    std::fill(pairs_.force.begin() + from, pairs_.force.begin() + to, Vec3::Zero());
+    std::fill(pairs_.overlap.begin() + from, pairs_.overlap.begin() + to, 0.0);
+  });
+  if (old.partner.empty()) return;
+  // The old contacts carry their history over (every other pair starts from zero): each is
+  // within reach, so the new list holds it, under the lower of its grains' new indices.
+  std::vector<std::uint32_t> new_of_old(small);
+  for (std::uint32_t n = 0; n < small; ++n) new_of_old[old_of_new[n]] = n;
+  const std::size_t old_total = old.partner.size();
+  for_each_block(blocks, [&](int b) {
+    for (std::size_t q = old_total * b / blocks; q < old_total * (b + 1) / blocks; ++q) {
+      if (old.overlap[q] == 0) continue;
+      const std::uint32_t a = new_of_old[old.owner[q]], c = new_of_old[old.partner[q]];
+      const std::uint32_t owner = std::min(a, c);
+      const std::uint32_t found = find_sorted(pairs_.partner, pairs_.row_start[owner],
+                                              pairs_.row_start[owner + 1], std::max(a, c));
+      if (found == kNone) continue;
+      // Seen from the other grain, every displacement changes sign.
+      const double sign = a < c ? 1.0 : -1.0;
+      pairs_.shear[found] = sign * old.shear[q];
+      if (epsd) pairs_.rolling[found] = sign * old.rolling[q];
+      // The overlap comes along as the marker of a contact (see block_pair_forces).
+      pairs_.overlap[found] = old.overlap[q];
+    }
   });
 }
 
