@@ -774,8 +774,8 @@ double Engine::largest_acceleration_squared(std::uint32_t begin, std::uint32_t e
 // block go to its carry list, which is added to that block once both blocks are done: right
 // away within a thread's run, after all threads for the first block of a run. Every grain thus
 // gets its own block's shares first, then its carry, whatever the number of threads.
-// With the drift in the pass, a block is kicked and drifted just before the rows of the block
-// before it, the first block of each run before any rows (the run before reads it).
+// With the drift in the pass, a block is kicked and drifted just before the pairs of the block
+// before it, the first block of each run before any pairs (the run before reads it).
 template <RollingModel kRolling>
 void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& steepest) {
   const int threads = static_cast<int>(thread_blocks_.size()) - 1;

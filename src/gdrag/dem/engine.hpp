@@ -21,7 +21,7 @@
 //
 // The grains' kick and drift: a step that can rebuild no list (bounded from the last drift's
 // fastest grain and the last forces' largest acceleration) kicks and drifts the grains inside
-// the pair pass, each block just before the rows that read it, instead of in a pass of its own
+// the pair pass, each block just before the pairs that read it, instead of in a pass of its own
 // over all grains. The arithmetic and its order are the same either way.
 #include <array>
 #include <cstdint>
