@@ -10,7 +10,8 @@
 //
 // Forces: the grains are cut into force blocks, contiguous in the cell order, so that a block's
 // pairs reach no further than the next block. Each pair's force goes straight to both grains
-// (no per-pair buffers, no gather); shares for the next block wait in a short carry list. The
+// (no per-pair buffers, no gather); shares for the next block wait in a short carry list. A
+// block's pairs are swept as one flat list, not row by row (rows are too short for loops). The
 // order of additions depends on the blocks alone, so results do not depend on the number of
 // threads.
 //
@@ -23,6 +24,7 @@
 // fastest grain and the last forces' largest acceleration) kicks and drifts the grains inside
 // the pair pass, each block just before the pairs that read it, instead of in a pass of its own
 // over all grains. The arithmetic and its order are the same either way.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <iosfwd>
