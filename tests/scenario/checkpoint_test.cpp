@@ -44,7 +44,8 @@ TEST(CheckpointTest, ARunResumedFromEitherCheckpointContinuesBitIdentically) {
 // the last bit of contact forces whenever the code around them changes, as does the order in
 // which a grain's shares are summed, and a granular flow amplifies such round-off: the flat
 // pair sweep (engine.cpp) moved the layout-3 fixture's run by 1e-10 of a column at most. A
-// state read wrongly (a lost spring, a grain out of place) moves it by far more.
+// state read wrongly moves it by far more: with the springs dropped on loading, every column
+// fails.
 void expect_same_trajectory(const std::string& actual, const std::string& expected) {
   std::istringstream a(actual), e(expected);
   std::string header, expected_header;
