@@ -53,19 +53,22 @@ void expect_same_trajectory(const std::string& actual, const std::string& expect
   std::getline(e, expected_header);
   ASSERT_EQ(header, expected_header);
   const std::vector<std::string> columns = test::split(header, ',');
-  std::vector<std::vector<double>> got, want;
-  std::string row;
-  while (std::getline(e, row)) {
-    want.emplace_back();
-    for (const std::string& field : test::split(row, ',')) want.back().push_back(std::stod(field));
-    ASSERT_EQ(want.back().size(), columns.size()) << "expected line " << want.size() + 1;
-  }
-  while (std::getline(a, row)) {
-    got.emplace_back();
-    for (const std::string& field : test::split(row, ',')) got.back().push_back(std::stod(field));
-    ASSERT_EQ(got.back().size(), columns.size()) << "line " << got.size() + 1;
-  }
+  auto rows_of = [&](std::istringstream& text, const char* which) {
+    std::vector<std::vector<double>> rows;
+    std::string row;
+    while (std::getline(text, row)) {
+      rows.emplace_back();
+      for (const std::string& field : test::split(row, ','))
+        rows.back().push_back(std::stod(field));
+      EXPECT_EQ(rows.back().size(), columns.size()) << which << " line " << rows.size() + 1;
+    }
+    return rows;
+  };
+  const std::vector<std::vector<double>> want = rows_of(e, "expected"), got = rows_of(a, "actual");
   ASSERT_EQ(got.size(), want.size()) << "rows";
+  for (std::size_t r = 0; r < want.size(); ++r)
+    ASSERT_TRUE(got[r].size() == columns.size() && want[r].size() == columns.size())
+        << "line " << r + 2;
   for (std::size_t c = 0; c < columns.size(); ++c) {
     double largest = 0;
     for (const std::vector<double>& r : want) largest = std::max(largest, std::abs(r[c]));
