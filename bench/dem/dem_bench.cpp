@@ -29,6 +29,7 @@ void BM_HertzMindlinKernel(benchmark::State& state) {
     g.relative_spin = 20 * Vec3(u(rng), u(rng), u(rng));
     g.effective_radius = 0.85e-3;
     g.effective_mass = 1.2e-6;
+    g.stiffness_root = std::sqrt(g.effective_radius * g.overlap);
   }
   std::vector<ContactHistory> history(contacts.size());
   for (auto _ : state) {

@@ -713,11 +713,9 @@ inline ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, c
   g.relative_spin = p_.angular_velocity[i] - p_.angular_velocity[j];
   // R* = ri rj / (ri + rj) and m* = 1 / (1/mi + 1/mj) from one division (the divider, which
   // also takes the square roots, limits the contact loop). Callers exclude two fixed particles.
-  const double radius_sum = ri + rj;
-  const double inverse_mass_sum = p_.inv_mass[i] + p_.inv_mass[j];
-  const double inverse_product = 1.0 / (radius_sum * inverse_mass_sum);
-  g.effective_radius = ri * rj * inverse_mass_sum * inverse_product;
-  g.effective_mass = radius_sum * inverse_product;
+  g.effective_radius = ri * rj / (ri + rj);
+  g.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
+  g.stiffness_root = std::sqrt(g.effective_radius * overlap);
   return g;
 }
 
@@ -733,6 +731,7 @@ inline ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal
   g.relative_spin = p_.angular_velocity[i];
   g.effective_radius = p_.radius[i];
   g.effective_mass = 1.0 / p_.inv_mass[i];
+  g.stiffness_root = std::sqrt(g.effective_radius * overlap);
   return g;
 }
 
@@ -770,42 +769,52 @@ double Engine::largest_acceleration_squared(std::uint32_t begin, std::uint32_t e
   return largest;
 }
 
-// Each thread sweeps its run of blocks in order. A block's contacts with grains of the next
-// block go to its carry list, which is added to that block once both blocks are done: right
-// away within a thread's run, after all threads for the first block of a run. Every grain thus
-// gets its own block's shares first, then its carry, whatever the number of threads.
+// Each thread sweeps its run of blocks in order, and every grain sums its shares in the order
+// of the blocks: gravity, then the shares of the block before, then those of its own block.
+// Within a run that is the order of the sweep, and a block's pairs add to the next block's
+// grains directly (that block's forces are set back to gravity before). Where two runs meet,
+// the last block of a run holds its shares for the next block's grains in its carry list, and
+// the first block of the next run holds the shares for its own grains; both lists are added,
+// in that order, once all threads are done. So the sums are the same on any number of threads.
 // With the drift in the pass, a block is kicked and drifted just before the pairs of the block
 // before it, the first block of each run before any pairs (the run before reads it).
 template <RollingModel kRolling>
 void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& steepest) {
   const int threads = static_cast<int>(thread_blocks_.size()) - 1;
   carry_.resize(block_start_.size() - 1);
+  held_.resize(threads);
   // Per thread, squared: displacement, speed, acceleration.
   std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0), steepest_of(threads, 0.0);
-  auto drift_block = [&](int t, std::uint32_t b) {
-    drift_grains(block_start_[b], block_start_[b + 1], drift.close_grains, farthest[t], fastest[t]);
+  auto prepare_block = [&](int t, std::uint32_t b) {
+    if (drift.wanted)
+      drift_grains(block_start_[b], block_start_[b + 1], drift.close_grains, farthest[t],
+                   fastest[t]);
+    start_block_forces(b);
   };
-  if (drift.wanted)
-    for_each_block(threads, [&](int t) {
-      if (thread_blocks_[t] < thread_blocks_[t + 1]) drift_block(t, thread_blocks_[t]);
-    });
   for_each_block(threads, [&](int t) {
-    for (std::uint32_t b = thread_blocks_[t]; b < thread_blocks_[t + 1]; ++b) {
+    if (thread_blocks_[t] < thread_blocks_[t + 1]) prepare_block(t, thread_blocks_[t]);
+  });
+  for_each_block(threads, [&](int t) {
+    const std::uint32_t first = thread_blocks_[t], last = thread_blocks_[t + 1];
+    for (std::uint32_t b = first; b < last; ++b) {
       const double start = omp_get_wtime();
-      if (drift.wanted && b + 1 < thread_blocks_[t + 1]) drift_block(t, b + 1);
-      block_pair_forces<kRolling>(b, advance_springs);
-      if (b > thread_blocks_[t]) {
-        add_carry(b - 1);
+      const bool next_in_run = b + 1 < last;
+      if (next_in_run) prepare_block(t, b + 1);
+      // The first block of a run (but the very first) holds the shares for its own grains.
+      ShareTargets direct{b == first && b > 0 ? block_start_[b + 1] : block_start_[b],
+                          block_start_[next_in_run ? b + 2 : b + 1]};
+      block_pair_forces<kRolling>(b, advance_springs, direct, held_[t]);
+      if (direct.begin == block_start_[b])
         steepest_of[t] = std::max(
             steepest_of[t], largest_acceleration_squared(block_start_[b], block_start_[b + 1]));
-      }
       block_seconds_[b] += omp_get_wtime() - start;
     }
   });
   for_each_block(threads, [&](int t) {
     const std::uint32_t first = thread_blocks_[t];
-    if (first >= thread_blocks_[t + 1]) return;
-    if (first > 0) add_carry(first - 1);
+    if (first >= thread_blocks_[t + 1] || first == 0) return;
+    add_shares(carry_[first - 1]);
+    add_shares(held_[t]);
     steepest_of[t] = std::max(
         steepest_of[t], largest_acceleration_squared(block_start_[first], block_start_[first + 1]));
   });
@@ -813,43 +822,60 @@ void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& 
   if (drift.wanted) finish_drift(farthest, fastest);
 }
 
-void Engine::add_carry(std::uint32_t from_block) {
-  for (const CarriedShare& share : carry_[from_block]) {
+// The block's moving grains start from gravity alone (a resting grain's force is gravity
+// already); done here rather than in the drift, so that these lines are written once a step.
+void Engine::start_block_forces(std::uint32_t block) {
+  const Vec3 gravity = settings_.gravity;
+  for (std::uint32_t k = block_start_[block]; k < block_start_[block + 1]; ++k)
+    if (awake_[k]) {
+      p_.force[k] = p_.mass[k] * gravity;
+      p_.torque[k].setZero();
+    }
+}
+
+void Engine::add_shares(const std::vector<HeldShare>& shares) {
+  for (const HeldShare& share : shares) {
     p_.force[share.grain] += share.force;
     p_.torque[share.grain] += share.torque;
     touched_[share.grain] = 1;
   }
 }
 
-// The pairs of one block: each pair's force and torques go to both of its grains (or, for a
-// grain of the next block, to the block's carry list).
+// The pairs of one block: each pair's force and torques go to both of its grains, directly for
+// the grains in `direct`, else to a list: the block's carry for the next block's grains, `own`
+// for its own.
 //
 // The block's rows are swept as one flat list of pairs (each knows its row's grain), in chunks,
-// each in two sweeps. The first sorts the pairs without a branch (which way a pair goes is a
+// each in three sweeps. The first sorts the pairs without a branch (which way a pair goes is a
 // coin toss to the predictor): those within reach, and those that were touching and have come
-// apart. The second evaluates the contacts found, in list order, adding each share to its grain
-// at once. Sweeps per row, with sums per row, took 15 % longer: a row holds about four pairs and
-// one contact, and every loop over so few ends in a mispredicted exit. Pairs of two resting
-// grains fall among the apart ones: they were apart and have not moved.
+// apart. The second takes, over the contacts found, the square roots and divisions of their
+// geometry in one vector loop: they are the contact's longest chain of latency, one contact at a
+// time. The third evaluates the contacts in list order, adding each share to its grain at once.
+// Sweeps per row, with sums per row, took 15 % longer: a row holds about four pairs and one
+// contact, and every loop over so few ends in a mispredicted exit. Pairs of two resting grains
+// fall among the apart ones: they were apart and have not moved.
 // The first sweep also asks the cache for what comes next: the velocities and inverse mass of
-// every partner and the pair's spring (the second sweep reads those of the contacts), and the
+// every partner and the pair's spring (the third sweep reads those of the contacts), and the
 // position and radius of the partner kAhead pairs on. The partners of the next layer of cells are
 // otherwise fetched one miss at a time.
 template <RollingModel kRolling>
-void Engine::block_pair_forces(std::uint32_t block, bool advance_springs) {
+void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareTargets direct,
+                               std::vector<HeldShare>& own) {
   const double dt = settings_.dt;
   PairList& pl = pairs_;
   const std::uint32_t begin = block_start_[block], end = block_start_[block + 1];
-  std::vector<CarriedShare>& carry = carry_[block];
+  std::vector<HeldShare>& carry = carry_[block];
   carry.clear();
-  // The block's moving grains start from gravity alone (a resting grain's force is gravity
-  // already); done here rather than in the drift, so that these lines are written once a step.
-  const Vec3 gravity = settings_.gravity;
-  for (std::uint32_t k = begin; k < end; ++k)
-    if (awake_[k]) {
-      p_.force[k] = p_.mass[k] * gravity;
-      p_.torque[k].setZero();
+  if (direct.begin != begin) own.clear();
+  auto add_share = [&](std::uint32_t grain, const Vec3& force, const Vec3& torque) {
+    if (grain >= direct.begin && grain < direct.end) {
+      p_.force[grain] += force;
+      p_.torque[grain] += torque;
+      touched_[grain] = 1;
+    } else {
+      (grain < end ? own : carry).push_back({grain, force, torque});
     }
+  };
   auto separate = [&](std::uint32_t k) {
     pl.shear[k].setZero();
     if constexpr (kRolling == RollingModel::epsd) pl.rolling[k].setZero();
@@ -864,12 +890,14 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs) {
   constexpr std::uint32_t kAhead = 32;
   for (std::uint32_t chunk = pl.row_start[begin]; chunk < pairs_end; chunk += kChunk) {
     const std::uint32_t chunk_end = std::min(pairs_end, chunk + kChunk);
+    // The pairs within reach, with their distance squared and radii, and those come apart.
     std::uint32_t near[kChunk], parted[kChunk];
-    double near_dist2[kChunk];
+    double near_dist2[kChunk], near_ri[kChunk], near_rj[kChunk];
     std::uint32_t near_count = 0, parted_count = 0;
     for (std::uint32_t k = chunk; k < chunk_end; ++k) {
       const std::uint32_t i = owner[k], j = partner[k];
-      const double reach = p_.radius[i] + p_.radius[j];
+      const double ri = p_.radius[i], rj = p_.radius[j];
+      const double reach = ri + rj;
       const double dist2 = (p_.position[i] - p_.position[j]).squaredNorm();
       const bool within = dist2 < reach * reach;
       __builtin_prefetch(&p_.velocity[j]);
@@ -882,24 +910,45 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs) {
       }
       near[near_count] = k;
       near_dist2[near_count] = dist2;
+      near_ri[near_count] = ri;
+      near_rj[near_count] = rj;
       near_count += within;
       parted[parted_count] = k;
       parted_count += !within & (pl.overlap[k] != 0);
     }
     for (std::uint32_t n = 0; n < parted_count; ++n) separate(parted[n]);
+    // No multiply-add in here, so the vector lanes and the scalar tail round alike.
+    double overlap_of[kChunk], inverse_dist_of[kChunk], radius_of[kChunk], root_of[kChunk];
+#pragma omp simd
+    for (std::uint32_t n = 0; n < near_count; ++n) {
+      const double reach = near_ri[n] + near_rj[n];
+      const double dist = std::sqrt(near_dist2[n]);
+      const double overlap = reach - dist;
+      const double effective_radius = near_ri[n] * near_rj[n] / reach;
+      overlap_of[n] = overlap;
+      inverse_dist_of[n] = 1.0 / dist;
+      radius_of[n] = effective_radius;
+      root_of[n] = std::sqrt(effective_radius * std::max(overlap, 0.0));
+    }
     for (std::uint32_t n = 0; n < near_count; ++n) {
       const std::uint32_t k = near[n];
       const std::uint32_t i = owner[k], j = partner[k];
-      const double ri = p_.radius[i];
-      const double reach = ri + p_.radius[j];
-      const double dist = std::sqrt(near_dist2[n]);
       // Rounding can put the root at the reach; two fixed grains never interact.
-      if (dist >= reach || (p_.inv_mass[i] == 0 && p_.inv_mass[j] == 0)) {
+      if (overlap_of[n] <= 0 || (p_.inv_mass[i] == 0 && p_.inv_mass[j] == 0)) {
         if (pl.overlap[k] != 0) separate(k);
         continue;
       }
-      const Vec3 d = p_.position[i] - p_.position[j];
-      const ContactGeometry g = pair_geometry(i, j, d * (1.0 / dist), reach - dist);
+      const double lever_i = near_ri[n] - 0.5 * overlap_of[n];
+      const double lever_j = near_rj[n] - 0.5 * overlap_of[n];
+      ContactGeometry g;
+      g.normal = (p_.position[i] - p_.position[j]) * inverse_dist_of[n];
+      g.overlap = overlap_of[n];
+      g.relative_velocity = p_.velocity[i] - p_.velocity[j];
+      g.surface_spin = lever_i * p_.angular_velocity[i] + lever_j * p_.angular_velocity[j];
+      g.relative_spin = p_.angular_velocity[i] - p_.angular_velocity[j];
+      g.effective_radius = radius_of[n];
+      g.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
+      g.stiffness_root = root_of[n];
       ContactHistory history{pl.shear[k], Vec3::Zero()};
       if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
       const ContactForce c = hertz_mindlin<kRolling>(
@@ -908,17 +957,8 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs) {
       if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
       pl.force[k] = c.force;
       pl.overlap[k] = g.overlap;
-      p_.force[i] += c.force;
-      p_.torque[i] += c.rolling_torque - (ri - 0.5 * g.overlap) * c.lever_torque;
-      touched_[i] = 1;
-      const Vec3 torque_j = -(p_.radius[j] - 0.5 * g.overlap) * c.lever_torque - c.rolling_torque;
-      if (j < end) {
-        p_.force[j] -= c.force;
-        p_.torque[j] += torque_j;
-        touched_[j] = 1;
-      } else {
-        carry.push_back({j, -c.force, torque_j});
-      }
+      add_share(i, c.force, c.rolling_torque - lever_i * c.lever_torque);
+      add_share(j, -c.force, -lever_j * c.lever_torque - c.rolling_torque);
     }
   }
 }

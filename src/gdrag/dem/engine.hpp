@@ -229,9 +229,20 @@ class Engine {
   double largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const;
   template <RollingModel kRolling>
   void grain_pair_forces(bool advance_springs, DriftInPass drift, double& steepest);
+  // A contact's share of force and torque for one grain, held to be added later.
+  struct HeldShare {
+    std::uint32_t grain;
+    Vec3 force, torque;
+  };
+  // The grains [begin, end) that a block's pairs add their shares to directly.
+  struct ShareTargets {
+    std::uint32_t begin, end;
+  };
+  void start_block_forces(std::uint32_t block);
   template <RollingModel kRolling>
-  void block_pair_forces(std::uint32_t block, bool advance_springs);
-  void add_carry(std::uint32_t from_block);
+  void block_pair_forces(std::uint32_t block, bool advance_springs, ShareTargets direct,
+                         std::vector<HeldShare>& own);
+  void add_shares(const std::vector<HeldShare>& shares);
   template <RollingModel kRolling>
   void wall_forces(bool advance_springs, double& steepest);
   template <RollingModel kRolling>
@@ -287,11 +298,9 @@ class Engine {
   std::vector<std::uint32_t> block_start_;    // force block b: grains [start[b], start[b+1])
   std::vector<std::uint32_t> thread_blocks_;  // thread t runs blocks [blocks[t], blocks[t+1])
   std::vector<double> block_seconds_;         // time each block's loops took since the last balance
-  struct CarriedShare {                       // a contact's share for a grain of the next block
-    std::uint32_t grain;
-    Vec3 force, torque;
-  };
-  std::vector<std::vector<CarriedShare>> carry_;  // per block, from the last evaluation
+  // Shares held where two threads' runs of blocks meet (see grain_pair_forces): per block, those
+  // for the next block's grains; per thread, those of its first block for that block's grains.
+  std::vector<std::vector<HeldShare>> carry_, held_;
   std::uint64_t balanced_at_step_ = 0;
   // Per grain: moving or touching something at the last step's end (else at rest and skipped),
   // and touched by a contact in the force evaluation under way.

@@ -26,6 +26,7 @@ struct ContactGeometry {
   Vec3 relative_spin;       // ω_i − ω_j, for rolling resistance
   double effective_radius;  // R* = R_i R_j / (R_i + R_j); a wall: R_i
   double effective_mass;    // m* = m_i m_j / (m_i + m_j); a wall: m_i
+  double stiffness_root;    // sqrt(R* δ), which both stiffnesses and the damping scale with
 };
 
 struct ContactForce {
@@ -49,7 +50,7 @@ template <RollingModel kRolling>
                                                          ContactHistory& history,
                                                          bool advance_springs = true) {
   const Vec3& n = g.normal;
-  const double sqrt_rd = std::sqrt(g.effective_radius * g.overlap);
+  const double sqrt_rd = g.stiffness_root;
   const double k_n = (4.0 / 3.0) * p.e_star * sqrt_rd;
   const double k_t = 8.0 * p.g_star * sqrt_rd;
   // γ_n = −2 sqrt(5/6) β sqrt(S_n m*), S_n = 2E* sqrt(R*δ); γ_t = γ_n sqrt(S_t/S_n).
