@@ -867,7 +867,7 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
   std::vector<HeldShare>& carry = carry_[block];
   carry.clear();
   if (direct.begin != begin) own.clear();
-  auto add_share = [&](std::uint32_t grain, const Vec3& force, const Vec3& torque) {
+  auto add_share = [&](std::uint32_t grain, Vec3 force, Vec3 torque) {
     if (grain >= direct.begin && grain < direct.end) {
       p_.force[grain] += force;
       p_.torque[grain] += torque;
