@@ -746,7 +746,7 @@ void Engine::compute_forces(bool advance_springs, DriftInPass drift) {
   }
 }
 
-// The force passes in order: grain pairs, walls, large particles. Each adds to forces and
+// The force passes in order: grain pairs and walls, large particles. Each adds to forces and
 // torques that start from gravity alone (the pair pass sets the moving grains back to it, the
 // drift the large particles). Each also raises steepest, the largest |F|²/m² among the grains
 // whose force it leaves final: the bound on the next step's drift.
@@ -754,7 +754,6 @@ template <RollingModel kRolling>
 void Engine::compute_forces_with(bool advance_springs, DriftInPass drift) {
   double steepest = 0.0;
   grain_pair_forces<kRolling>(advance_springs, drift, steepest);
-  wall_forces<kRolling>(advance_springs, steepest);
   large_forces<kRolling>(advance_springs, steepest);
   large_extra_forces<kRolling>(advance_springs);
   acceleration_bound_ = std::sqrt(steepest);
@@ -770,7 +769,8 @@ double Engine::largest_acceleration_squared(std::uint32_t begin, std::uint32_t e
 }
 
 // Each thread sweeps its run of blocks in order, and every grain sums its shares in the order
-// of the blocks: gravity, then the shares of the block before, then those of its own block.
+// of the blocks: gravity, then the shares of the block before, then those of its own block,
+// then its walls' (evaluated as soon as the pairs are in, while the grains are in cache).
 // Within a run that is the order of the sweep, and a block's pairs add to the next block's
 // grains directly (that block's forces are set back to gravity before). Where two runs meet,
 // the last block of a run holds its shares for the next block's grains in its carry list, and
@@ -805,8 +805,7 @@ void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& 
                           block_start_[next_in_run ? b + 2 : b + 1]};
       block_pair_forces<kRolling>(b, advance_springs, direct, held_[t]);
       if (direct.begin == block_start_[b])
-        steepest_of[t] = std::max(
-            steepest_of[t], largest_acceleration_squared(block_start_[b], block_start_[b + 1]));
+        finish_block<kRolling>(b, advance_springs, steepest_of[t]);
       block_seconds_[b] += omp_get_wtime() - start;
     }
   });
@@ -815,8 +814,7 @@ void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& 
     if (first >= thread_blocks_[t + 1] || first == 0) return;
     add_shares(carry_[first - 1]);
     add_shares(held_[t]);
-    steepest_of[t] = std::max(
-        steepest_of[t], largest_acceleration_squared(block_start_[first], block_start_[first + 1]));
+    finish_block<kRolling>(first, advance_springs, steepest_of[t]);
   });
   steepest = std::max(steepest, *std::max_element(steepest_of.begin(), steepest_of.end()));
   if (drift.wanted) finish_drift(farthest, fastest);
@@ -963,18 +961,26 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
   }
 }
 
+// Once all pair shares of a block's grains are in: their wall contacts, then the block's
+// largest acceleration.
 template <RollingModel kRolling>
-void Engine::wall_forces(bool advance_springs, double& steepest) {
+void Engine::finish_block(std::uint32_t block, bool advance_springs, double& steepest) {
+  block_wall_forces<kRolling>(block, advance_springs);
+  steepest = std::max(steepest,
+                      largest_acceleration_squared(block_start_[block], block_start_[block + 1]));
+}
+
+// The wall contacts of one block's grains, wall by wall (each list is sorted by grain).
+template <RollingModel kRolling>
+void Engine::block_wall_forces(std::uint32_t block, bool advance_springs) {
   const double dt = settings_.dt;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
     WallList& list = wall_lists_[w];
-    const std::int64_t count = static_cast<std::int64_t>(list.particle.size());
-    double steepest_here = steepest;  // a reduction needs a local
-    // clang-format off
-#pragma omp parallel for schedule(static, 256) reduction(max: steepest_here) if (count > kParallelMinimum)
-    // clang-format on
-    for (std::int64_t e = 0; e < count; ++e) {
+    const std::vector<std::uint32_t>& grains = list.particle;
+    const auto first = std::lower_bound(grains.begin(), grains.end(), block_start_[block]);
+    const auto last = std::lower_bound(first, grains.end(), block_start_[block + 1]);
+    for (auto e = first - grains.begin(); e < last - grains.begin(); ++e) {
       const std::uint32_t k = list.particle[e];
       if (!awake_[k]) continue;  // at rest and apart from the wall since the last step
       Vec3 normal;
@@ -990,12 +996,10 @@ void Engine::wall_forces(bool advance_springs, double& steepest) {
                                                      g, dt, list.history[e], advance_springs);
       p_.force[k] += c.force;
       p_.torque[k] += c.rolling_torque - p_.radius[k] * c.lever_torque;
-      steepest_here = std::max(steepest_here, acceleration_squared(k));
       touched_[k] = 1;
       list.force[e] = c.force;
       list.overlap[e] = overlap;
     }
-    steepest = steepest_here;
   }
 }
 

@@ -10,10 +10,10 @@
 //
 // Forces: the grains are cut into force blocks, contiguous in the cell order, so that a block's
 // pairs reach no further than the next block. Each pair's force goes straight to both grains
-// (no per-pair buffers, no gather); shares for the next block wait in a short carry list. A
-// block's pairs are swept as one flat list, not row by row (rows are too short for loops). The
-// order of additions depends on the blocks alone, so results do not depend on the number of
-// threads.
+// (no per-pair buffers, no gather), in the order of the blocks; only where two threads' runs of
+// blocks meet do shares wait in short lists. A block's pairs are swept as one flat list, not row
+// by row (rows are too short for loops). The order of additions depends on the blocks alone, so
+// results do not depend on the number of threads.
 //
 // Resting grains: a grain without velocity, spin or contacts stays exactly where it is while
 // nothing touches it (gravity zero). Such grains are skipped until a moving grain reaches them;
@@ -244,7 +244,9 @@ class Engine {
                          std::vector<HeldShare>& own);
   void add_shares(const std::vector<HeldShare>& shares);
   template <RollingModel kRolling>
-  void wall_forces(bool advance_springs, double& steepest);
+  void finish_block(std::uint32_t block, bool advance_springs, double& steepest);
+  template <RollingModel kRolling>
+  void block_wall_forces(std::uint32_t block, bool advance_springs);
   template <RollingModel kRolling>
   void large_forces(bool advance_springs, double& steepest);
   template <RollingModel kRolling>
