@@ -818,9 +818,11 @@ void Engine::grain_pair_forces(bool advance_springs, DriftInPass drift, double& 
   for_each_block(threads, [&](int t) {
     const std::uint32_t first = thread_blocks_[t];
     if (first >= thread_blocks_[t + 1] || first == 0) return;
+    const double start = omp_get_wtime();
     add_shares(carry_[first - 1]);
     add_shares(held_[t]);
     finish_block<kRolling>(first, advance_springs, steepest_of[t]);
+    block_seconds_[first] += omp_get_wtime() - start;  // its walls count as its work
   });
   steepest = std::max(steepest, *std::max_element(steepest_of.begin(), steepest_of.end()));
   if (drift.wanted) finish_drift(farthest, fastest);
