@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <functional>
 #include <istream>
 #include <ostream>
 
@@ -295,6 +296,10 @@ Engine Engine::load(std::istream& in) {
     const std::size_t m = l.particle.size();
     require(l.history.size() == m && l.force.size() == m && l.overlap.size() == m, "wall list");
     for (std::uint32_t k : l.particle) require(k < e.small_count_, "wall list particles");
+    // Sorted by grain: the force pass looks up each block's entries, the rebuild old contacts.
+    require(std::adjacent_find(l.particle.begin(), l.particle.end(), std::greater_equal<>()) ==
+                l.particle.end(),
+            "wall list order");
     e.wall_lists_.push_back(std::move(l));
   }
   const auto extra = r.value<std::uint64_t>();
