@@ -700,29 +700,22 @@ void Engine::refresh_large_list(LargeList& list, const std::vector<std::uint32_t
 
 // The contact point lies mid-way through the overlap: the lever arms R − δ/2 add up to the
 // distance of the centres, so contact torques conserve angular momentum exactly.
-// R* = ri rj / (ri + rj) and sqrt(R* δ) come from the caller (the pair pass takes them for many
-// contacts at once). Callers exclude two fixed particles.
 inline ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, const Vec3& normal,
-                                             double overlap, double effective_radius,
-                                             double stiffness_root) const {
+                                             double overlap) const {
+  const double ri = p_.radius[i];
+  const double rj = p_.radius[j];
   ContactGeometry g;
   g.normal = normal;
   g.overlap = overlap;
   g.relative_velocity = p_.velocity[i] - p_.velocity[j];
-  g.surface_spin = (p_.radius[i] - 0.5 * overlap) * p_.angular_velocity[i] +
-                   (p_.radius[j] - 0.5 * overlap) * p_.angular_velocity[j];
+  g.surface_spin =
+      (ri - 0.5 * overlap) * p_.angular_velocity[i] + (rj - 0.5 * overlap) * p_.angular_velocity[j];
   g.relative_spin = p_.angular_velocity[i] - p_.angular_velocity[j];
-  g.effective_radius = effective_radius;
+  // R* = ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj). Callers exclude two fixed particles.
+  g.effective_radius = ri * rj / (ri + rj);
   g.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
-  g.stiffness_root = stiffness_root;
+  g.stiffness_root = std::sqrt(g.effective_radius * overlap);
   return g;
-}
-
-inline ContactGeometry Engine::pair_geometry(std::uint32_t i, std::uint32_t j, const Vec3& normal,
-                                             double overlap) const {
-  const double effective_radius = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
-  return pair_geometry(i, j, normal, overlap, effective_radius,
-                       std::sqrt(effective_radius * overlap));
 }
 
 inline ContactGeometry Engine::wall_geometry(std::uint32_t i, const Vec3& normal,
@@ -944,11 +937,19 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
         if (pl.overlap[k] != 0) separate(k);
         continue;
       }
-      const ContactGeometry g =
-          pair_geometry(i, j, (p_.position[i] - p_.position[j]) * inverse_dist_of[n], overlap_of[n],
-                        radius_of[n], root_of[n]);
-      const double lever_i = near_ri[n] - 0.5 * g.overlap;
-      const double lever_j = near_rj[n] - 0.5 * g.overlap;
+      // pair_geometry's work, from what the chunk's loops already hold (the radii, R*, the
+      // root): calling it, which reloads the radii, measured 4 % slower on the 50k bed.
+      const double lever_i = near_ri[n] - 0.5 * overlap_of[n];
+      const double lever_j = near_rj[n] - 0.5 * overlap_of[n];
+      ContactGeometry g;
+      g.normal = (p_.position[i] - p_.position[j]) * inverse_dist_of[n];
+      g.overlap = overlap_of[n];
+      g.relative_velocity = p_.velocity[i] - p_.velocity[j];
+      g.surface_spin = lever_i * p_.angular_velocity[i] + lever_j * p_.angular_velocity[j];
+      g.relative_spin = p_.angular_velocity[i] - p_.angular_velocity[j];
+      g.effective_radius = radius_of[n];
+      g.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
+      g.stiffness_root = root_of[n];
       ContactHistory history{pl.shear[k], Vec3::Zero()};
       if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
       const ContactForce c = hertz_mindlin<kRolling>(

@@ -254,10 +254,6 @@ class Engine {
   // The cell of a point along the grid's axes (points outside go to the outer cells).
   std::array<std::int64_t, 3> cell_of_point(const Vec3& x) const;
   [[gnu::always_inline]] ContactGeometry pair_geometry(std::uint32_t i, std::uint32_t j,
-                                                       const Vec3& normal, double overlap,
-                                                       double effective_radius,
-                                                       double stiffness_root) const;
-  [[gnu::always_inline]] ContactGeometry pair_geometry(std::uint32_t i, std::uint32_t j,
                                                        const Vec3& normal, double overlap) const;
   [[gnu::always_inline]] ContactGeometry wall_geometry(std::uint32_t i, const Vec3& normal,
                                                        double overlap) const;
