@@ -43,6 +43,66 @@ std::uint32_t find_sorted(const std::vector<std::uint32_t>& partners, std::uint3
   return static_cast<std::uint32_t>(it - partners.begin());
 }
 
+// The pair pass takes a block's pairs kChunk at a time (see block_pair_forces).
+constexpr std::uint32_t kChunk = 64;
+// Contacts per vector of the law's loop (AVX-512: eight doubles); kChunk is a multiple.
+constexpr std::uint32_t kLanes = 8;
+static_assert(kChunk % kLanes == 0);
+
+// A 3-vector per contact of a chunk, one array per component, for the chunk's vector loops.
+struct ChunkVectors {
+  double x[kChunk], y[kChunk], z[kChunk];
+};
+template <class V>  // Vec3 or PlainVec3
+[[gnu::always_inline]] inline void put(ChunkVectors& to, std::uint32_t n, const V& v) {
+  to.x[n] = v.x();
+  to.y[n] = v.y();
+  to.z[n] = v.z();
+}
+[[gnu::always_inline]] inline PlainVec3 get(const ChunkVectors& from, std::uint32_t n) {
+  return {from.x[n], from.y[n], from.z[n]};
+}
+[[gnu::always_inline]] inline Vec3 get_vec3(const ChunkVectors& from, std::uint32_t n) {
+  return {from.x[n], from.y[n], from.z[n]};
+}
+
+// What the contact law reads of a chunk's contacts beyond the sieve's geometry.
+struct ChunkInputs {
+  ChunkVectors separation, relative_velocity, spin_i, spin_j, shear, rolling;
+  double inverse_mass_sum[kChunk];
+  // The pair's constants, per contact (filled once for the whole chunk when all grains share
+  // one material).
+  double e_star[kChunk], g_star[kChunk], friction[kChunk], rolling_friction[kChunk];
+  double damping_factor[kChunk], tangential_ratio[kChunk], coulomb_damping_weight[kChunk];
+
+  [[gnu::always_inline]] void put_constants(std::uint32_t n, const PairConstants& p) {
+    e_star[n] = p.e_star;
+    g_star[n] = p.g_star;
+    friction[n] = p.friction;
+    rolling_friction[n] = p.rolling_friction;
+    damping_factor[n] = p.damping_factor;
+    tangential_ratio[n] = p.tangential_ratio;
+    coulomb_damping_weight[n] = p.coulomb_damping_weight;
+  }
+  // The constants hertz_mindlin reads (the others are left at their defaults).
+  [[gnu::always_inline]] PairConstants constants(std::uint32_t n) const {
+    PairConstants p;
+    p.e_star = e_star[n];
+    p.g_star = g_star[n];
+    p.friction = friction[n];
+    p.rolling_friction = rolling_friction[n];
+    p.damping_factor = damping_factor[n];
+    p.tangential_ratio = tangential_ratio[n];
+    p.coulomb_damping_weight = coulomb_damping_weight[n];
+    return p;
+  }
+};
+
+// What the law gives for each contact of a chunk.
+struct ChunkOutputs {
+  ChunkVectors force, torque_i, torque_j, shear, rolling;
+};
+
 }  // namespace
 
 Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable materials,
@@ -77,10 +137,18 @@ Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable m
     list.owner = k;
     large_lists_.push_back(list);
   }
+  grain_material_ = shared_grain_material();
   wall_lists_.resize(walls_.size());
   pairs_.row_start.assign(small_count_ + 1, 0);
   awake_.assign(small_count_, 1);
   touched_.assign(small_count_, 0);
+}
+
+std::optional<MaterialId> Engine::shared_grain_material() const {
+  if (small_count_ == 0) return std::nullopt;
+  for (std::uint32_t k = 1; k < small_count_; ++k)
+    if (p_.material[k] != p_.material[0]) return std::nullopt;
+  return p_.material[0];
 }
 
 std::size_t Engine::index_of(std::int64_t id) const {
@@ -845,16 +913,17 @@ void Engine::add_shares(const std::vector<HeldShare>& shares) {
 // for its own.
 //
 // The block's rows are swept as one flat list of pairs (each knows its row's grain), in chunks,
-// each in three sweeps. The first sorts the pairs without a branch (which way a pair goes is a
-// coin toss to the predictor): those within reach, and those that were touching and have come
-// apart. The second takes, over the contacts found, the square roots and divisions of their
-// geometry in one vector loop: they are the contact's longest chain of latency, one contact at a
-// time. The third evaluates the contacts in list order, adding each share to its grain at once.
-// Sweeps per row, with sums per row, took 15 % longer: a row holds about four pairs and one
-// contact, and every loop over so few ends in a mispredicted exit. Pairs of two resting grains
-// fall among the apart ones: they were apart and have not moved.
+// each in four sweeps. The first sorts the pairs without a branch (which way a pair goes is a
+// coin toss to the predictor): those within reach, with their separation and radii, and those
+// that were touching and have come apart. The second gathers what the law reads of the contacts
+// found into one array per component. The third runs the whole law over them as one vector
+// loop, a contact per lane (its square roots and divisions were the longest chain of latency
+// when contacts went one at a time). The fourth takes the contacts in list order and adds each
+// share to its grain at once. Sweeps per row, with sums per row, took 15 % longer: a row holds
+// about four pairs and one contact, and every loop over so few ends in a mispredicted exit.
+// Pairs of two resting grains fall among the apart ones: they were apart and have not moved.
 // The first sweep also asks the cache for what comes next: the velocities and inverse mass of
-// every partner and the pair's spring (the third sweep reads those of the contacts), and the
+// every partner and the pair's spring (the gather reads those of the contacts), and the
 // position and radius of the partner kAhead pairs on. The partners of the next layer of cells are
 // otherwise fetched one miss at a time.
 template <RollingModel kRolling>
@@ -885,19 +954,28 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
   const std::uint32_t* partner = pl.partner.data();
   const std::size_t list_size = pl.partner.size();
   const std::uint32_t pairs_end = pl.row_start[end];
-  constexpr std::uint32_t kChunk = 64;
   constexpr std::uint32_t kAhead = 32;
+  // The vector loops below run over whole vectors of kLanes contacts; the lanes past a chunk's
+  // last contact compute on stale but set entries (hence the zeros here), and are dropped.
+  ChunkInputs in{};
+  ChunkOutputs out;
+  std::uint32_t near[kChunk], parted[kChunk];
+  double near_dist2[kChunk] = {}, near_ri[kChunk] = {}, near_rj[kChunk] = {};
+  const bool uniform_pairs = grain_material_.has_value();
+  if (uniform_pairs) {
+    const PairConstants& pair = materials_.pair(*grain_material_, *grain_material_);
+    for (std::uint32_t n = 0; n < kChunk; ++n) in.put_constants(n, pair);
+  }
   for (std::uint32_t chunk = pl.row_start[begin]; chunk < pairs_end; chunk += kChunk) {
     const std::uint32_t chunk_end = std::min(pairs_end, chunk + kChunk);
     // The pairs within reach, with their distance squared and radii, and those come apart.
-    std::uint32_t near[kChunk], parted[kChunk];
-    double near_dist2[kChunk], near_ri[kChunk], near_rj[kChunk];
     std::uint32_t near_count = 0, parted_count = 0;
     for (std::uint32_t k = chunk; k < chunk_end; ++k) {
       const std::uint32_t i = owner[k], j = partner[k];
       const double ri = p_.radius[i], rj = p_.radius[j];
       const double reach = ri + rj;
-      const double dist2 = (p_.position[i] - p_.position[j]).squaredNorm();
+      const Vec3 separation = p_.position[i] - p_.position[j];
+      const double dist2 = separation.squaredNorm();
       const bool within = dist2 < reach * reach;
       __builtin_prefetch(&p_.velocity[j]);
       __builtin_prefetch(&p_.angular_velocity[j]);
@@ -908,6 +986,7 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
         __builtin_prefetch(&p_.radius[partner[k + kAhead]]);
       }
       near[near_count] = k;
+      put(in.separation, near_count, separation);
       near_dist2[near_count] = dist2;
       near_ri[near_count] = ri;
       near_rj[near_count] = rj;
@@ -916,50 +995,72 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
       parted_count += !within & (pl.overlap[k] != 0);
     }
     for (std::uint32_t n = 0; n < parted_count; ++n) separate(parted[n]);
-    // No multiply-add in here, so the vector lanes and the scalar tail round alike.
-    double overlap_of[kChunk], inverse_dist_of[kChunk], radius_of[kChunk], root_of[kChunk];
-#pragma omp simd
+    const std::uint32_t lanes = (near_count + kLanes - 1) / kLanes * kLanes;
+    // The contacts' inputs, gathered into one array per component, so that the law runs over
+    // them as one vector loop. Entries that are no contact (rounding put the root at the reach,
+    // or both grains are fixed) are evaluated too, harmlessly, and dropped below.
     for (std::uint32_t n = 0; n < near_count; ++n) {
+      const std::uint32_t k = near[n];
+      const std::uint32_t i = owner[k], j = partner[k];
+      put(in.relative_velocity, n, p_.velocity[i] - p_.velocity[j]);
+      put(in.spin_i, n, p_.angular_velocity[i]);
+      put(in.spin_j, n, p_.angular_velocity[j]);
+      put(in.shear, n, pl.shear[k]);
+      if constexpr (kRolling == RollingModel::epsd) put(in.rolling, n, pl.rolling[k]);
+      in.inverse_mass_sum[n] = p_.inv_mass[i] + p_.inv_mass[j];
+      if (!uniform_pairs) in.put_constants(n, materials_.pair(p_.material[i], p_.material[j]));
+    }
+    // One contact per vector lane (GCC vectorises this loop by itself: -fopt-info-vec). The law
+    // always advances the springs here and the loop below keeps them only when asked (the forces
+    // are the same either way), so that this loop has no branch on it.
+    double overlap_of[kChunk];
+    for (std::uint32_t n = 0; n < lanes; ++n) {
+      // pair_geometry's work, from what the sieve holds: calling it, which reloads the radii,
+      // measured 4 % slower on the 50k bed.
       const double reach = near_ri[n] + near_rj[n];
       const double dist = std::sqrt(near_dist2[n]);
       const double overlap = reach - dist;
       const double effective_radius = near_ri[n] * near_rj[n] / reach;
+      const double lever_i = near_ri[n] - 0.5 * overlap;
+      const double lever_j = near_rj[n] - 0.5 * overlap;
+      const PlainVec3 spin_i = get(in.spin_i, n), spin_j = get(in.spin_j, n);
+      BasicContactGeometry<PlainVec3> g;
+      g.normal = get(in.separation, n) * (1.0 / dist);
+      g.overlap = overlap;
+      g.relative_velocity = get(in.relative_velocity, n);
+      g.surface_spin = lever_i * spin_i + lever_j * spin_j;
+      g.relative_spin = spin_i - spin_j;
+      g.effective_radius = effective_radius;
+      g.effective_mass = 1.0 / in.inverse_mass_sum[n];
+      g.stiffness_root = std::sqrt(effective_radius * std::max(overlap, 0.0));
+      BasicContactHistory<PlainVec3> history{get(in.shear, n), PlainVec3::Zero()};
+      if constexpr (kRolling == RollingModel::epsd) history.rolling = get(in.rolling, n);
+      const BasicContactForce<PlainVec3> c =
+          hertz_mindlin<kRolling>(in.constants(n), g, dt, history, true);
+      put(out.force, n, c.force);
+      put(out.torque_i, n, c.rolling_torque - lever_i * c.lever_torque);
+      put(out.torque_j, n, -lever_j * c.lever_torque - c.rolling_torque);
+      put(out.shear, n, history.shear);
+      if constexpr (kRolling == RollingModel::epsd) put(out.rolling, n, history.rolling);
       overlap_of[n] = overlap;
-      inverse_dist_of[n] = 1.0 / dist;
-      radius_of[n] = effective_radius;
-      root_of[n] = std::sqrt(effective_radius * std::max(overlap, 0.0));
     }
     for (std::uint32_t n = 0; n < near_count; ++n) {
       const std::uint32_t k = near[n];
       const std::uint32_t i = owner[k], j = partner[k];
       // Rounding can put the root at the reach; two fixed grains never interact.
-      if (overlap_of[n] <= 0 || (p_.inv_mass[i] == 0 && p_.inv_mass[j] == 0)) {
+      if (overlap_of[n] <= 0 || in.inverse_mass_sum[n] == 0) {
         if (pl.overlap[k] != 0) separate(k);
         continue;
       }
-      // pair_geometry's work, from what the chunk's loops already hold (the radii, R*, the
-      // root): calling it, which reloads the radii, measured 4 % slower on the 50k bed.
-      const double lever_i = near_ri[n] - 0.5 * overlap_of[n];
-      const double lever_j = near_rj[n] - 0.5 * overlap_of[n];
-      ContactGeometry g;
-      g.normal = (p_.position[i] - p_.position[j]) * inverse_dist_of[n];
-      g.overlap = overlap_of[n];
-      g.relative_velocity = p_.velocity[i] - p_.velocity[j];
-      g.surface_spin = lever_i * p_.angular_velocity[i] + lever_j * p_.angular_velocity[j];
-      g.relative_spin = p_.angular_velocity[i] - p_.angular_velocity[j];
-      g.effective_radius = radius_of[n];
-      g.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
-      g.stiffness_root = root_of[n];
-      ContactHistory history{pl.shear[k], Vec3::Zero()};
-      if constexpr (kRolling == RollingModel::epsd) history.rolling = pl.rolling[k];
-      const ContactForce c = hertz_mindlin<kRolling>(
-          materials_.pair(p_.material[i], p_.material[j]), g, dt, history, advance_springs);
-      pl.shear[k] = history.shear;
-      if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = history.rolling;
-      pl.force[k] = c.force;
-      pl.overlap[k] = g.overlap;
-      add_share(i, c.force, c.rolling_torque - lever_i * c.lever_torque);
-      add_share(j, -c.force, -lever_j * c.lever_torque - c.rolling_torque);
+      const Vec3 force = get_vec3(out.force, n);
+      if (advance_springs) {
+        pl.shear[k] = get_vec3(out.shear, n);
+        if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = get_vec3(out.rolling, n);
+      }
+      pl.force[k] = force;
+      pl.overlap[k] = overlap_of[n];
+      add_share(i, force, get_vec3(out.torque_i, n));
+      add_share(j, -force, get_vec3(out.torque_j, n));
     }
   }
 }

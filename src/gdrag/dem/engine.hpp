@@ -30,6 +30,7 @@
 #include <iosfwd>
 #include <limits>
 #include <map>
+#include <optional>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -269,6 +270,10 @@ class Engine {
   std::uint32_t small_count_ = 0;  // grains are [0, small_count_), large particles after
   double smallest_radius_ = 0.0;
   double max_small_radius_ = 0.0;
+  // The material of every grain when they all share one (the pair pass then reads one pair's
+  // constants for all its contacts); grains keep their materials.
+  std::optional<MaterialId> grain_material_;
+  std::optional<MaterialId> shared_grain_material() const;
   std::vector<Vec3> position_at_build_;
   // The largest displacement since the last rebuild among the grains that moved in the last step.
   double grain_drift_ = 0.0;

@@ -313,6 +313,7 @@ Engine Engine::load(std::istream& in) {
   // the work is shared. The force blocks follow from the pair list.
   e.awake_.assign(e.small_count_, 1);
   e.touched_.assign(e.small_count_, 0);
+  e.grain_material_ = e.shared_grain_material();
   e.split_force_blocks();
   e.balance_threads();
   return e;
