@@ -407,15 +407,19 @@ void Engine::balance_threads() {
     cost_before[b + 1] = cost_before[b] + cost;
   }
   block_seconds_.assign(blocks, 0.0);
-  // Runs of blocks with equal shares of the total.
+  // Runs of blocks with equal shares of the total: each run ends at the block boundary nearest
+  // its share (the first boundary past it would leave the later threads up to a block short).
   thread_blocks_.assign(threads + 1, blocks);
   thread_blocks_[0] = 0;
   for (int t = 1; t < threads; ++t) {
     const double target = cost_before[blocks] * t / threads;
-    thread_blocks_[t] = static_cast<std::uint32_t>(
+    std::uint32_t end = static_cast<std::uint32_t>(
         std::lower_bound(cost_before.begin() + thread_blocks_[t - 1], cost_before.end(), target) -
         cost_before.begin());
-    thread_blocks_[t] = std::min(thread_blocks_[t], blocks);
+    end = std::min(end, blocks);
+    if (end > thread_blocks_[t - 1] && target - cost_before[end - 1] < cost_before[end] - target)
+      --end;
+    thread_blocks_[t] = end;
   }
 }
 
