@@ -972,7 +972,8 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
   }
   for (std::uint32_t chunk = pl.row_start[begin]; chunk < pairs_end; chunk += kChunk) {
     const std::uint32_t chunk_end = std::min(pairs_end, chunk + kChunk);
-    // The pairs within reach, with their distance squared and radii, and those come apart.
+    // The pairs within reach, with their separation, distance squared and radii, and those come
+    // apart.
     std::uint32_t near_count = 0, parted_count = 0;
     for (std::uint32_t k = chunk; k < chunk_end; ++k) {
       const std::uint32_t i = owner[k], j = partner[k];
