@@ -1,5 +1,8 @@
 // Saving and loading the engine's state: a loaded engine continues bit-identically.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 
 #include <gmock/gmock.h>
@@ -66,6 +69,41 @@ TEST(EngineState, DamagedOrForeignDataIsRefused) {
   for (std::size_t k = 200; k < 260; ++k) scrambled[k] = static_cast<char>(0xff);
   std::stringstream damaged(scrambled);
   EXPECT_THROW((void)dem::Engine::load(damaged), UserError);
+}
+
+// The per-block wall pass and the rebuild's history look-up rely on each wall list being sorted
+// by grain: a state whose list is not is refused. Three grains just above the floor are its wall
+// list, {0, 1, 2}; the last such run of bytes in the state is that list (the cell grid's order,
+// the same numbers, comes earlier), and two of its entries are swapped.
+TEST(EngineState, UnsortedWallListIsRefused) {
+  std::string text = test::simulation_toml(1e-6, 1.0, Vec3(0, 0, -9.81)) +
+                     test::material_toml({"grain", 5e6, 0.3, 117, 0.4, 0.5}) +
+                     test::floor_toml("grain");
+  for (int i = 0; i < 3; ++i)
+    text += test::particle_toml(Vec3(i * 5e-3, 0, 1.71e-3), Vec3::Zero(), Vec3::Zero(), 1.7e-3,
+                                "grain");
+  dem::Engine engine = test::engine_from_toml(text);
+  engine.run(2);
+  std::stringstream state;
+  engine.save(state);
+  std::string bytes = state.str();
+  std::string list(sizeof(std::uint64_t) + 3 * sizeof(std::uint32_t), '\0');
+  const std::uint64_t count = 3;
+  std::memcpy(list.data(), &count, sizeof count);
+  for (std::uint32_t k = 0; k < 3; ++k)
+    std::memcpy(list.data() + sizeof count + k * sizeof k, &k, sizeof k);
+  const std::size_t at = bytes.rfind(list);
+  ASSERT_NE(at, std::string::npos) << "the wall list {0, 1, 2} should be in the state";
+  std::stringstream intact(bytes);
+  EXPECT_NO_THROW((void)dem::Engine::load(intact));
+  std::swap_ranges(bytes.begin() + at + 8, bytes.begin() + at + 12, bytes.begin() + at + 12);
+  std::stringstream reordered(bytes);
+  try {
+    (void)dem::Engine::load(reordered);
+    FAIL() << "a wall list out of order should be refused";
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("wall list order"));
+  }
 }
 
 }  // namespace
