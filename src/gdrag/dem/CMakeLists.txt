@@ -2,5 +2,8 @@ gdrag_add_part(dem
   SOURCES material.cpp particles.cpp engine.cpp engine_state.cpp
   DEPENDS gdrag_core)
 # sqrt need not set errno (nothing here reads it): no check and call after each root in the
-# contact loops. Changes no result.
-target_compile_options(gdrag_dem PRIVATE -fno-math-errno)
+# contact loops. Floating-point exceptions are not trapped either (nothing here enables traps),
+# so the compiler may compute the sliding branch's root and division in every vector lane and
+# keep the lanes that slide: without AVX-512's masks (AVX2, x86-64-v3) the contact law's loop
+# is not vectorised otherwise. Neither changes a result.
+target_compile_options(gdrag_dem PRIVATE -fno-math-errno -fno-trapping-math)
