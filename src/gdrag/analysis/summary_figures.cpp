@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "gdrag/analysis/figures.hpp"
 #include "gdrag/analysis/run_summary.hpp"
@@ -27,15 +28,78 @@ std::string group_title(const DragGroup& g) {
   return fmt::format("g̃ = {:.3g}, ρ_b = {:.4g} kg/m³", g.g_tilde, g.bulk_density);
 }
 
-// Fig. 2: v against z with the fits, one panel per (g̃, ρ_b).
+// The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 × 10ⁿ at or above x (> 0): an axis end
+// that a reader takes in at a glance, at most 25 % beyond the data.
+double round_up(double x) {
+  const double decade = std::pow(10.0, std::floor(std::log10(x)));
+  for (double step : {1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0})
+    if (step * decade >= x * (1 - 1e-12)) return step * decade;
+  return 10 * decade;
+}
+
+// The beds of a summary, one figure panel each: the material label of the groups' runs (their
+// ρ_b when a run has none), in the order of the groups' bulk densities.
+struct BedPanel {
+  std::string title;
+  std::vector<std::size_t> groups;  // indices into laws.groups
+};
+
+std::vector<BedPanel> bed_panels(const std::vector<RunRecord>& runs, const ScalingLaws& laws) {
+  std::vector<std::size_t> order(laws.groups.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return laws.groups[a].bulk_density < laws.groups[b].bulk_density;
+  });
+  std::vector<BedPanel> panels;
+  for (std::size_t k : order) {
+    const DragGroup& g = laws.groups[k];
+    const std::string& material = runs[g.runs.front()].material;
+    const std::string title =
+        material.empty() ? fmt::format("ρ_b = {:.4g} kg/m³", g.bulk_density) : material;
+    auto same = [&](const BedPanel& p) { return p.title == title; };
+    auto it = std::find_if(panels.begin(), panels.end(), same);
+    if (it == panels.end()) it = panels.insert(panels.end(), BedPanel{title, {}});
+    it->groups.push_back(k);
+  }
+  return panels;
+}
+
+// Every analysed run's v0, sorted and unique: a run's colour is its v0's place in this list, so
+// one speed has one colour in every panel.
+std::vector<double> speeds_of(const std::vector<RunRecord>& runs) {
+  std::vector<double> v0;
+  for (const RunRecord& run : runs)
+    if (run.analysis) v0.push_back(run.analysis->fit.v0);
+  std::sort(v0.begin(), v0.end());
+  v0.erase(std::unique(v0.begin(), v0.end(),
+                       [](double a, double b) { return std::abs(a - b) < 0.005; }),
+           v0.end());
+  return v0;
+}
+
+int speed_colour(const std::vector<double>& speeds, double v0) {
+  const auto it = std::lower_bound(speeds.begin(), speeds.end(), v0 - 0.005);
+  return static_cast<int>(it - speeds.begin()) % 8 + 1;
+}
+
+// Fig. 2: v against z with the fits, one panel per (g̃, ρ_b); the key beside each panel.
 std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& laws) {
   std::string script;
   const std::size_t panels = laws.groups.size();
   const std::size_t columns = panels > 1 ? 2 : 1;
+  const std::vector<double> speeds = speeds_of(runs);
+  double z_max = 0.0, v_max = 0.0;
+  for (const RunRecord& run : runs)
+    if (run.analysis)
+      for (std::size_t k : run.analysis->window.indices) {
+        z_max = std::max(z_max, run.analysis->window.depth[k]);
+        v_max = std::max(v_max, run.analysis->motion.speed[k]);
+      }
   script += fmt::format(
-      "set multiplot layout {},{}\nset grid\nset key top right font ',8'\n"
-      "set xlabel 'z (m)'\nset ylabel 'v (m/s)'\n",
-      (panels + columns - 1) / columns, columns);
+      "set multiplot layout {},{}\nset grid\nset key outside right top font ',9'\n"
+      "set xlabel 'z (m)'\nset ylabel 'v (m/s)'\nset xrange [0:{}]\nset yrange [0:{}]\n",
+      (panels + columns - 1) / columns, columns, round_up(1.02 * std::max(z_max, 1e-6)),
+      round_up(1.05 * std::max(v_max, 1e-6)));
   for (const DragGroup& g : laws.groups) {
     std::string plots;
     for (std::size_t i : g.runs) {
@@ -46,78 +110,104 @@ std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& law
       script += io::gnuplot_datablock(
           fmt::format("m{}", i),
           model_curve(a.law(), a.fit.v0, a.entry_depth, a.entry_depth, data.back()[0], 100));
+      const int colour = speed_colour(speeds, a.fit.v0);
       plots += fmt::format(
           "{}$d{} using 1:2 with points pt 7 ps 0.35 lc {} notitle, "
           "$m{} using 1:2 with lines lw 2 lc {} title {}",
-          plots.empty() ? "" : ", ", i, i % 8 + 1, i, i % 8 + 1,
+          plots.empty() ? "" : ", ", i, colour, i, colour,
           gnuplot_quote(fmt::format("v_0 = {:.2f}", a.fit.v0)));
     }
-    script += fmt::format("set title {}\nplot {}\n", gnuplot_quote(group_title(g)), plots);
+    script += fmt::format("set title {}\nplot {}\n",
+                          gnuplot_quote(runs[g.runs.front()].material.empty()
+                                            ? group_title(g)
+                                            : runs[g.runs.front()].material + ", " +
+                                                  group_title(g)),
+                          plots);
   }
   return script + "unset multiplot\n";
 }
 
-// Fig. 3: C_gd against v0 with the bands at 1 and 1 + e and the k/v0 + C∞ curve.
+// Fig. 3: C_gd against v0, one panel per bed, with the bands at 1 and 1 + e across the whole
+// axis, each gravity group's k/v0 + C∞ fit and the averaged one; keys below the panels.
 std::string cgd_script(const std::vector<RunRecord>& runs, const ScalingLaws& laws,
                        const SummaryOptions& options) {
-  std::string script, plots;
   const double e = options.restitution, w = options.band_halfwidth;
-  script += fmt::format(
-      "set grid\nset key top right\nset xlabel 'v_0 (m/s)'\nset ylabel 'C_{{gd}}'\n"
+  double v_max = 0.0, c_max = (1.0 + e) * (1.0 + w);
+  for (const DragGroup& g : laws.groups)
+    for (std::size_t i : g.runs) {
+      v_max = std::max(v_max, runs[i].analysis->fit.v0);
+      c_max = std::max(c_max, runs[i].analysis->cgd + runs[i].analysis->cgd_err);
+    }
+  const std::vector<BedPanel> panels = bed_panels(runs, laws);
+  std::string script = fmt::format(
+      "set multiplot layout 1,{}\nset grid\nset key below left Left reverse font ',9' "
+      "maxcols 1\nset xlabel 'v_0 (m/s)'\nset ylabel 'C_{{gd}}'\nset xrange [0:{}]\n"
+      "set yrange [0:{}]\nset samples 400\n"
       "set object 1 rect from graph 0, first {} to graph 1, first {} fc rgb '#cfe0f5' "
       "fs solid 0.5 noborder behind\n"
       "set object 2 rect from graph 0, first {} to graph 1, first {} fc rgb '#f5dccf' "
       "fs solid 0.5 noborder behind\n",
-      1.0 - w, 1.0 + w, (1.0 + e) * (1.0 - w), (1.0 + e) * (1.0 + w));
-  for (std::size_t k = 0; k < laws.groups.size(); ++k) {
-    const DragGroup& g = laws.groups[k];
-    std::vector<std::vector<double>> rows;
-    for (std::size_t i : g.runs)
-      rows.push_back({runs[i].analysis->fit.v0, runs[i].analysis->cgd, runs[i].analysis->cgd_err});
-    script += io::gnuplot_datablock(fmt::format("g{}", k), rows);
-    plots += fmt::format("{}$g{} using 1:2:3 with yerrorbars pt {} ps 1.2 lc {} title {}",
-                         plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1,
-                         gnuplot_quote(group_title(g)));
-  }
-  plots += ", 1 dt 3 lc rgb '#204080' title 'ideal momentum transfer, 1'";
-  plots += fmt::format(", {} dt 4 lc rgb '#a04020' title '1 + e'", 1.0 + e);
-  if (laws.k && laws.c_inf) {
-    double lo = INFINITY, hi = 0.0;
-    for (const RunRecord& run : runs)
-      if (run.analysis) {
-        lo = std::min(lo, run.analysis->fit.v0);
-        hi = std::max(hi, run.analysis->fit.v0);
-      }
-    std::vector<std::vector<double>> curve;
-    for (int k = 0; k <= 100; ++k) {
-      const double v0 = lo + (hi - lo) * k / 100.0;
-      curve.push_back({v0, laws.k->mean / v0 + laws.c_inf->mean});
+      std::max<std::size_t>(panels.size(), 1), round_up(1.1 * std::max(v_max, 1e-6)),
+      round_up(1.1 * c_max), 1.0 - w, 1.0 + w, (1.0 + e) * (1.0 - w), (1.0 + e) * (1.0 + w));
+  for (const BedPanel& panel : panels) {
+    std::string plots;
+    for (std::size_t k : panel.groups) {
+      const DragGroup& g = laws.groups[k];
+      std::vector<std::vector<double>> rows;
+      for (std::size_t i : g.runs)
+        rows.push_back(
+            {runs[i].analysis->fit.v0, runs[i].analysis->cgd, runs[i].analysis->cgd_err});
+      script += io::gnuplot_datablock(fmt::format("g{}", k), rows);
+      plots += fmt::format("{}$g{} using 1:2:3 with yerrorbars pt {} ps 1.2 lc {} title {}",
+                           plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1,
+                           gnuplot_quote(group_title(g)));
+      if (g.g_tilde > 0 && g.inverse_speed)
+        plots += fmt::format(
+            ", {}/x + {} lw 1.5 lc {} title {}", g.inverse_speed->slope,
+            g.inverse_speed->intercept, k + 1,
+            gnuplot_quote(fmt::format("g̃ = {:.3g}: k = {:.2f} m/s, C_∞ = {:.2f}", g.g_tilde,
+                                      g.inverse_speed->slope, g.inverse_speed->intercept)));
     }
-    script += io::gnuplot_datablock("law", curve);
-    plots += fmt::format(", $law using 1:2 with lines dt 2 lw 2 lc rgb '#303030' title {}",
-                         gnuplot_quote(fmt::format("k/v_0 + C_∞: k = {:.2f} m/s, C_∞ = {:.2f}",
-                                                   laws.k->mean, laws.c_inf->mean)));
+    if (laws.k && laws.c_inf)
+      plots += fmt::format(", {}/x + {} dt 2 lw 2 lc rgb '#303030' title {}", laws.k->mean,
+                           laws.c_inf->mean,
+                           gnuplot_quote(fmt::format("averaged: k = {:.2f} m/s, C_∞ = {:.2f}",
+                                                     laws.k->mean, laws.c_inf->mean)));
+    plots += ", 1 dt 3 lc rgb '#204080' title 'ideal momentum transfer, 1'";
+    plots += fmt::format(", {} dt 4 lc rgb '#a04020' title '1 + e'", 1.0 + e);
+    script += fmt::format("set title {}\nplot {}\n", gnuplot_plain(panel.title), plots);
   }
-  return script + "set xrange [0:*]\nset yrange [0:*]\nplot " + plots + "\n";
+  return script + "unset multiplot\n";
 }
 
-// Fig. 4: F_d0/A against ρ_b v² for the microgravity runs with the pooled line through zero.
+// Fig. 4: F_d0/A against ρ_b v² for the microgravity runs with the pooled line through zero;
+// a speed's colour as in Fig. 2, one point type per bed, the key beside the plot.
 std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws& laws,
                           const ScalingOptions& scaling) {
-  std::string script =
-      "set grid\nset key top left\nset xlabel 'ρ_b v^2 (Pa)'\n"
-      "set ylabel 'F_{d0}/A (Pa)'\n";
-  std::string plots;
+  const std::vector<double> speeds = speeds_of(runs);
+  std::vector<std::string> materials;
+  std::string script, plots;
+  double x_max = 0.0, y_max = 0.0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!runs[i].analysis || !is_microgravity(runs[i].g_tilde, scaling)) continue;
     const StressLine& s = runs[i].analysis->stress;
     std::vector<std::vector<double>> rows;
-    for (std::size_t k = 0; k < s.stress.size(); ++k)
+    for (std::size_t k = 0; k < s.stress.size(); ++k) {
       rows.push_back({s.energy_density[k], s.stress[k]});
+      x_max = std::max(x_max, s.energy_density[k]);
+      y_max = std::max(y_max, s.stress[k]);
+    }
     if (rows.empty()) continue;
+    auto m = std::find(materials.begin(), materials.end(), runs[i].material);
+    if (m == materials.end()) m = materials.insert(materials.end(), runs[i].material);
     script += io::gnuplot_datablock(fmt::format("s{}", i), thin_rows(rows, kPointsPerCurve));
-    plots += fmt::format("{}$s{} using 1:2 with points pt 7 ps 0.4 lc {} title {}",
-                         plots.empty() ? "" : ", ", i, i % 8 + 1, gnuplot_plain(runs[i].name));
+    plots += fmt::format(
+        "{}$s{} using 1:2 with points pt {} ps 0.45 lc {} title {}", plots.empty() ? "" : ", ",
+        i, 7 + 2 * ((m - materials.begin()) % 3),
+        speed_colour(speeds, runs[i].analysis->fit.v0),
+        gnuplot_quote(fmt::format("{}{}v_0 = {:.2f}", runs[i].material,
+                                  runs[i].material.empty() ? "" : ", ",
+                                  runs[i].analysis->fit.v0)));
   }
   if (laws.stress_through_zero)
     plots += fmt::format(
@@ -126,26 +216,34 @@ std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws&
                                   laws.stress_through_zero->slope_err)));
   if (plots.empty()) plots = "NaN notitle";
   if (plots.rfind(", ", 0) == 0) plots = plots.substr(2);
-  return script + "set xrange [0:*]\nset yrange [0:*]\nplot " + plots + "\n";
+  script +=
+      "set grid\nset key outside right top font ',9'\nset xlabel 'ρ_b v^2 (Pa)'\n"
+      "set ylabel 'F_{d0}/A (Pa)'\n";
+  if (x_max > 0 && y_max > 0)
+    script += fmt::format("set xrange [0:{}]\nset yrange [0:{}]\n", round_up(1.05 * x_max),
+                          round_up(1.05 * y_max));
+  return script + "plot " + plots + "\n";
 }
 
-// Fig. 5: F_p/ρ_b against v0 per g̃ with the power laws, log–log.
+// Fig. 5: F_p/ρ_b against v0 per g̃ with the power laws, log–log, the key below.
 std::string peak_script(const std::vector<RunRecord>& runs, const ScalingLaws& laws) {
-  std::string script =
-      "set grid\nset key top left\nset logscale xy\nset xlabel 'v_0 (m/s)'\n"
-      "set ylabel 'F_p/ρ_b (N m^3/kg)'\n";
-  std::string plots;
+  std::string script, plots;
   std::vector<double> gravities;
   for (const RunRecord& run : runs)
     if (run.analysis &&
         std::find(gravities.begin(), gravities.end(), run.g_tilde) == gravities.end())
       gravities.push_back(run.g_tilde);
+  double x_lo = INFINITY, x_hi = 0.0, y_lo = INFINITY, y_hi = 0.0;
   for (std::size_t k = 0; k < gravities.size(); ++k) {
     std::vector<std::vector<double>> rows;
     for (const RunRecord& run : runs)
-      if (run.analysis && run.g_tilde == gravities[k] && run.analysis->peak.force > 0.0)
-        rows.push_back(
-            {run.analysis->fit.v0, run.analysis->peak.force / run.analysis->bulk_density});
+      if (run.analysis && run.g_tilde == gravities[k] && run.analysis->peak.force > 0.0) {
+        const double v0 = run.analysis->fit.v0;
+        const double y = run.analysis->peak.force / run.analysis->bulk_density;
+        rows.push_back({v0, y});
+        x_lo = std::min(x_lo, v0), x_hi = std::max(x_hi, v0);
+        y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+      }
     if (rows.empty()) continue;
     script += io::gnuplot_datablock(fmt::format("p{}", k), rows);
     plots += fmt::format("{}$p{} using 1:2 with points pt {} ps 1.3 lc {} title {}",
@@ -154,12 +252,27 @@ std::string peak_script(const std::vector<RunRecord>& runs, const ScalingLaws& l
   }
   for (std::size_t k = 0; k < laws.peaks.size(); ++k) {
     const PeakLaw& p = laws.peaks[k];
+    const auto it = std::find(gravities.begin(), gravities.end(), p.g_tilde);
     plots += fmt::format(", {}*(x/{})**{} lw 2 lc {} title {}", p.w, laws.peak_reference_speed,
-                         p.beta, k + 1,
+                         p.beta, (it - gravities.begin()) + 1,
                          gnuplot_quote(fmt::format("g̃ = {:.3g}: β = {:.2f} ± {:.2f}", p.g_tilde,
                                                    p.beta, p.beta_err)));
   }
   if (plots.empty()) plots = "NaN notitle";
+  script +=
+      "set grid\nset key below left Left reverse maxcols 1 font ',9'\nset logscale xy\n"
+      "set xtics (0.1, 0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 7, 10)\nset format y '%g'\n"
+      "set xlabel 'v_0 (m/s)'\nset ylabel 'F_p/ρ_b (N m^3/kg)'\n";
+  if (x_hi > 0 && y_hi > 0) {
+    script += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", x_lo / 1.25, x_hi * 1.25,
+                          y_lo / 1.5, y_hi * 1.5);
+    // Labels at 1, 2 and 5 per decade: a log axis with one label per decade is hard to read.
+    std::vector<std::string> tics;
+    for (int n = static_cast<int>(std::floor(std::log10(y_lo / 1.5)));
+         n <= static_cast<int>(std::ceil(std::log10(y_hi * 1.5))); ++n)
+      for (double m : {1.0, 2.0, 5.0}) tics.push_back(fmt::format("{:g}", m * std::pow(10.0, n)));
+    script += fmt::format("set ytics ({})\n", fmt::join(tics, ", "));
+  }
   return script + "plot " + plots + "\n";
 }
 
@@ -174,10 +287,12 @@ std::vector<std::filesystem::path> write_summary_figures(const std::vector<RunRe
     files.insert(files.end(), more.begin(), more.end());
   };
   const std::size_t rows = (laws.groups.size() + 1) / 2;
-  add(render(vz_script(runs, laws), out_dir, "fig2_vz", 1100, std::max<int>(450, 380 * rows)));
-  add(render(cgd_script(runs, laws, options), out_dir, "fig3_cgd"));
-  add(render(stress_script(runs, laws, options.scaling), out_dir, "fig4_stress"));
-  add(render(peak_script(runs, laws), out_dir, "fig5_peak"));
+  const std::size_t beds = std::max<std::size_t>(bed_panels(runs, laws).size(), 1);
+  add(render(vz_script(runs, laws), out_dir, "fig2_vz", 1200, std::max<int>(450, 380 * rows)));
+  add(render(cgd_script(runs, laws, options), out_dir, "fig3_cgd",
+             static_cast<int>(std::max<std::size_t>(620 * beds, 900)), 720));
+  add(render(stress_script(runs, laws, options.scaling), out_dir, "fig4_stress", 1000, 650));
+  add(render(peak_script(runs, laws), out_dir, "fig5_peak", 800, 750));
   return files;
 }
 
