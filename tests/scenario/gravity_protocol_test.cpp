@@ -63,7 +63,36 @@ TEST(GravityProtocol, ABouncingGrainSettles) {
   Progress quiet(Progress::Mode::off);
   const StageReport report = settle_bed(engine, spec.bed, quiet);
   EXPECT_TRUE(report.details["settled"].get<bool>()) << report.ended_by;
+  EXPECT_EQ(report.details["settled_by"], "kinetic_energy") << report.ended_by;
   EXPECT_NEAR(engine.particles().position[0].z(), 0.0017, 1e-5);  // resting on the floor
+}
+
+// A grain sliding on a frictionless floor keeps its kinetic energy for ever (0.037 m g d, far
+// above any threshold), yet nothing in the bed settles any more: the stage ends as steady, one
+// window after the earliest check, with the grain still sliding.
+TEST(GravityProtocol, ABedThatKeepsMovingButNoLongerSettlesEndsAsSteady) {
+  test::TempDir dir;
+  test::write_text(dir / "grain.csv", "x,y,z,radius,vx,vy,vz\n0,0,0.001700001,0.0017,0.05,0,0\n");
+  std::string toml = test::small_impact_toml({});
+  const auto epp = toml.find("name = \"epp\"\n");
+  toml.insert(epp + std::string("name = \"epp\"\n").size(), "friction = 0.0\n");
+  const auto bed = toml.find("[bed]");
+  toml = toml.substr(0, bed) + fmt::format(R"([bed]
+from = "{}"
+material = "epp"
+settle_time_limit = 0.25
+)",
+                                           (dir / "grain.csv").string());
+  const ImpactSpec spec = test::impact_spec_from(toml);
+  dem::Engine engine = build_bed(spec);
+  Progress quiet(Progress::Mode::off);
+  const StageReport report = settle_bed(engine, spec.bed, quiet);
+  EXPECT_TRUE(report.details["settled"].get<bool>()) << report.ended_by;
+  EXPECT_EQ(report.details["settled_by"], "steady") << report.ended_by;
+  // Earliest check √(2 d / g) = 26 ms, then one 50 ms window; 1 ms checks.
+  EXPECT_NEAR(report.simulated_time, std::sqrt(2 * 0.0034 / 9.81) + spec.bed.settle_window,
+              0.003);
+  EXPECT_NEAR(engine.particles().velocity[0].x(), 0.05, 1e-6);  // no friction: still sliding
 }
 
 TEST(GravityProtocol, ADepositedBedSettlesUnderThePreparationGravity) {

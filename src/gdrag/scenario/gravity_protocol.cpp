@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
+#include <string>
+#include <vector>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/scenario/deposition.hpp"
@@ -49,6 +52,55 @@ class SettleCriterion {
   double energy_scale_ = 0.0;
   double earliest_ = INFINITY;
 };
+
+// Whether a bed has stopped settling though its grains still move: over the last `window` s its
+// mean height moved by less than `height_tolerance` m, and its kinetic energy has stopped
+// falling (the median of the window's second half is at least kEnergyHold of its first half's;
+// a bed still settling loses kinetic energy by factors within a window). Such a bed — grains
+// sliding or rattling in place — meets no energy threshold, yet its structure no longer changes.
+class SteadinessWatch {
+ public:
+  static constexpr double kEnergyHold = 0.7;  // *assumed*
+  SteadinessWatch(double window, double height_tolerance)
+      : window_(window), height_tolerance_(height_tolerance) {}
+
+  void add(double t, double kinetic_ratio, double height) {
+    samples_.push_back({t, kinetic_ratio, height});
+    while (samples_.size() > 2 && samples_[1].time <= t - window_) samples_.pop_front();
+  }
+  bool steady() const {
+    if (samples_.size() < 4 || samples_.front().time > samples_.back().time - window_)
+      return false;
+    if (height_range() >= height_tolerance_) return false;
+    const std::size_t half = samples_.size() / 2;
+    return median_energy(half, samples_.size()) >= kEnergyHold * median_energy(0, half);
+  }
+  double height_range() const {
+    const auto [lo, hi] = std::minmax_element(
+        samples_.begin(), samples_.end(),
+        [](const Sample& a, const Sample& b) { return a.height < b.height; });
+    return hi->height - lo->height;
+  }
+
+ private:
+  struct Sample {
+    double time, kinetic_ratio, height;
+  };
+  double median_energy(std::size_t from, std::size_t to) const {
+    std::vector<double> values;
+    for (std::size_t k = from; k < to; ++k) values.push_back(samples_[k].kinetic_ratio);
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    return values[values.size() / 2];
+  }
+  double window_, height_tolerance_;
+  std::deque<Sample> samples_;
+};
+
+double mean_diameter(const dem::ParticleStore& p) {
+  double sum = 0.0;
+  for (double r : p.radius) sum += 2 * r;
+  return sum / static_cast<double>(std::max<std::size_t>(p.size(), 1));
+}
 
 double mean_height(const dem::ParticleStore& p, double floor_z) {
   double sum = 0.0;
@@ -112,17 +164,38 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
   progress.begin("settle", bed.settle_time_limit, engine.particles().size());
   double ratio = INFINITY;
   int calm_checks = 0;
+  const double diameter = mean_diameter(engine.particles());
+  SteadinessWatch steadiness(bed.settle_window, bed.settle_height_change * diameter);
+  std::string settled_by;
+  io::Json history = {{"time", io::Json::array()},
+                      {"kinetic_energy_per_grain_over_mgd", io::Json::array()},
+                      {"mean_z", io::Json::array()}};
   while (true) {
     engine.run(check);
     report.steps += check;
     const double t = engine.time() - t0;
     progress.update(t, report.steps);
+    const double now = criterion.kinetic_ratio(engine);
+    history["time"].push_back(t);
+    history["kinetic_energy_per_grain_over_mgd"].push_back(now);
+    const double height = mean_height(engine.particles(), 0.0);
+    history["mean_z"].push_back(height);
     if (t >= criterion.earliest()) {
-      ratio = criterion.kinetic_ratio(engine);
+      ratio = now;
       calm_checks = ratio < bed.settle_energy ? calm_checks + 1 : 0;
+      steadiness.add(t, now, height);
     }
     if (calm_checks == kCalmChecks) {
       report.ended_by = fmt::format("settled (kinetic energy {:.3g} m g d per grain)", ratio);
+      settled_by = "kinetic_energy";
+      break;
+    }
+    if (steadiness.steady()) {
+      report.ended_by = fmt::format(
+          "stopped settling (mean height within {:.2g} d over the last {} s, kinetic energy "
+          "{:.3g} m g d per grain and no longer falling)",
+          steadiness.height_range() / diameter, bed.settle_window, ratio);
+      settled_by = "steady";
       break;
     }
     if (t >= bed.settle_time_limit) {
@@ -139,7 +212,9 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
                     {"neighbor_rebuilds", engine.neighbor_stats().rebuilds - rebuilds_before},
                     {"dt", engine.settings().dt},
                     {"kinetic_energy_per_grain_over_mgd", ratio},
-                    {"settled", ratio < bed.settle_energy}};
+                    {"settled", !settled_by.empty()},
+                    {"settled_by", settled_by.empty() ? io::Json() : io::Json(settled_by)},
+                    {"history", history}};
   progress.end(report.ended_by);
   return report;
 }

@@ -86,6 +86,8 @@ BedSpec read_bed(const io::ConfigTable& t, const io::ConfigDocument& document,
   b.material = material_named(t, "material", materials);
   b.preparation_gravity = non_negative_or(t, "preparation_gravity", b.preparation_gravity);
   b.settle_energy = positive_or(t, "settle_energy", b.settle_energy);
+  b.settle_window = positive_or(t, "settle_window", b.settle_window);
+  b.settle_height_change = positive_or(t, "settle_height_change", b.settle_height_change);
   b.settle_time_limit = positive_or(t, "settle_time_limit", b.settle_time_limit);
   if (t.has("from")) {
     b.source = BedSpec::Source::file;
