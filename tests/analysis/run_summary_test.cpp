@@ -75,5 +75,26 @@ TEST(RunSummary, AFailedRunIsReportedNotFatal) {
   EXPECT_NE(test::read_text(dir / "out" / "summary.csv").find("failed"), std::string::npos);
 }
 
+// The table carries what each simulated impact cost, read from the run's own summary.json; a run
+// without one (an experiment) leaves the cells empty.
+TEST(RunSummary, TheTableGivesEachSimulatedRunsWallTimeAndRate) {
+  test::TempDir dir;
+  std::vector<std::filesystem::path> runs = write_campaign(dir);
+  test::write_text(runs[1] / "summary.json", R"({"threads": 2, "stages": [
+      {"stage": "impact", "steps": 18494, "wall_time": 260.25, "particle_steps_per_second": 2.9e7}]})");
+  SummaryOptions options;
+  options.figures = false;
+  const Summary s = summarize_runs(runs, options, dir / "out");
+  EXPECT_FALSE(s.runs[0].cost);
+  ASSERT_TRUE(s.runs[1].cost);
+  EXPECT_EQ(s.runs[1].cost->wall_time, 260.25);
+  EXPECT_EQ(s.runs[1].cost->steps, 18494u);
+  const std::string csv = test::read_text(dir / "out" / "summary.csv");
+  EXPECT_NE(csv.find(",wall_time,particle_steps_per_second\n"), std::string::npos);
+  EXPECT_NE(csv.find(",260.25,2.9e+07\n"), std::string::npos) << csv;
+  EXPECT_NE(test::read_text(dir / "out" / "summary.md").find("| 260.2 | 2.9e+07 |"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace gdrag::analysis

@@ -17,7 +17,8 @@ const std::vector<std::string> kColumns = {"run",        "material",     "bed",
                                            "kappa",      "kappa_err",    "cgd",
                                            "cgd_err",    "stress_slope", "stress_slope_err",
                                            "peak_force", "peak_time",    "peak_per_density",
-                                           "points",     "status"};
+                                           "points",     "status",       "wall_time",
+                                           "particle_steps_per_second"};
 
 std::string text_label(const io::Json& labels, const char* key, const std::string& fallback) {
   if (!labels.contains(key)) return fallback;
@@ -71,7 +72,7 @@ std::vector<std::string> table_row(const RunRecord& run) {
     row[1] = run.material;
     row[2] = run.bed;
     row[3] = fmt::format("{}", run.g_tilde);
-    row.back() = "failed: " + run.error;
+    row[kColumns.size() - 3] = "failed: " + run.error;
     return row;
   }
   const TrajectoryAnalysis& a = *run.analysis;
@@ -96,7 +97,9 @@ std::vector<std::string> table_row(const RunRecord& run) {
           number(a.peak.time_after_onset),
           number(a.peak.force / a.bulk_density),
           fmt::format("{}", a.fit.points),
-          a.warnings.empty() ? "ok" : "warning: " + a.warnings.front()};
+          a.warnings.empty() ? "ok" : "warning: " + a.warnings.front(),
+          run.cost ? number(run.cost->wall_time) : "",
+          run.cost ? number(run.cost->particle_steps_per_second) : ""};
 }
 
 std::string csv_cell(const std::string& text) {
@@ -113,20 +116,26 @@ std::string error_text(const std::optional<MeanValue>& m) {
 std::string markdown(const std::vector<RunRecord>& runs, const ScalingLaws& laws) {
   std::string md =
       "# Drag-law summary\n\n| run | material | g̃ | ρ_b (kg/m³) | v0 (m/s) | C_gd | "
-      "κ (N/m) | stress slope | F_p (N) | status |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "κ (N/m) | stress slope | F_p (N) | status | wall (s) | particle-steps/s |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunRecord& run : runs) {
+    const std::string cost =
+        run.cost ? fmt::format("{:.1f} | {:.3g}", run.cost->wall_time,
+                               run.cost->particle_steps_per_second)
+                 : " | ";
     if (!run.analysis) {
-      md += fmt::format("| {} | {} | {:.3g} | | | | | | | failed: {} |\n", run.name, run.material,
-                        run.g_tilde, run.error);
+      md += fmt::format("| {} | {} | {:.3g} | | | | | | | failed: {} | {} |\n", run.name,
+                        run.material, run.g_tilde, run.error, cost);
       continue;
     }
     const TrajectoryAnalysis& a = *run.analysis;
     const auto& s = a.stress.through_zero;
     md += fmt::format(
-        "| {} | {} | {:.3g} | {:.4g} | {:.3f} | {:.3f} ± {:.3f} | {:.3g} | {} | {:.4g} | {} |\n",
+        "| {} | {} | {:.3g} | {:.4g} | {:.3f} | {:.3f} ± {:.3f} | {:.3g} | {} | {:.4g} | {} | {} "
+        "|\n",
         run.name, run.material, run.g_tilde, a.bulk_density, a.fit.v0, a.cgd, a.cgd_err,
         a.fit.kappa, s ? fmt::format("{:.3f} ± {:.3f}", s->slope, s->slope_err) : "n/a",
-        a.peak.force, a.warnings.empty() ? "ok" : "warning");
+        a.peak.force, a.warnings.empty() ? "ok" : "warning", cost);
   }
   md += "\n## Scaling laws\n\n| law | ours | paper |\n|---|---|---|\n";
   for (const DragGroup& g : laws.groups) {
@@ -157,6 +166,25 @@ std::string markdown(const std::vector<RunRecord>& runs, const ScalingLaws& laws
   return md;
 }
 
+// The impact stage's cost from a `gdrag run` summary.json; nothing when the file is absent or
+// is not one (an IMU or camera run has none).
+std::optional<RunRecord::Cost> simulation_cost(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  const io::Json summary = io::read_json(file);
+  if (!summary.is_object() || !summary.contains("stages") || !summary["stages"].is_array())
+    return std::nullopt;
+  for (const io::Json& stage : summary["stages"]) {
+    if (!stage.is_object() || stage.value("stage", "") != "impact") continue;
+    RunRecord::Cost cost;
+    cost.wall_time = stage.value("wall_time", 0.0);
+    cost.particle_steps_per_second = stage.value("particle_steps_per_second", 0.0);
+    cost.steps = stage.value("steps", std::uint64_t{0});
+    cost.threads = summary.value("threads", 0);
+    return cost;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 RunRecord analyze_run(const std::filesystem::path& dir, const SummaryOptions& options) {
@@ -172,6 +200,7 @@ RunRecord analyze_run(const std::filesystem::path& dir, const SummaryOptions& op
   run.material = text_label(labels, "material", "");
   run.bed = text_label(labels, "bed", "");
   try {
+    run.cost = simulation_cost(dir / "summary.json");
     const io::Trajectory trajectory = io::read_trajectory(csv);
     if (labels.contains("g_tilde") && labels["g_tilde"].is_number()) {
       run.g_tilde = labels["g_tilde"].get<double>();
@@ -221,6 +250,12 @@ Summary summarize_runs(const std::vector<std::filesystem::path>& dirs,
                     {"material", run.material},
                     {"bed", run.bed},
                     {"g_tilde", run.g_tilde},
+                    {"simulation", run.cost ? io::Json{{"wall_time", run.cost->wall_time},
+                                                       {"particle_steps_per_second",
+                                                        run.cost->particle_steps_per_second},
+                                                       {"steps", run.cost->steps},
+                                                       {"threads", run.cost->threads}}
+                                            : io::Json(nullptr)},
                     {"fit", run.analysis ? analysis_to_json(*run.analysis) : io::Json(nullptr)},
                     {"error", run.error.empty() ? io::Json(nullptr) : io::Json(run.error)}});
   io::write_json(json, {{"runs", runs}, {"laws", laws_json(summary.laws)}});

@@ -4,6 +4,7 @@
 //   the effective-stress slope over all g̃ = 0 runs (Fig. 4),
 //   F_p/ρ_b = w (v0/v_b)^β per g̃ (Fig. 5).
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,14 @@ struct RunRecord {
   double g_tilde = 0.0;  // gravity in units of Earth's
   std::optional<TrajectoryAnalysis> analysis;
   std::string error;  // why it failed
+  // What the impact cost, when the folder holds the summary.json of a `gdrag run`: its impact
+  // stage's wall time (s) and rate (particle-steps/s), and the threads it ran on.
+  struct Cost {
+    double wall_time = 0.0, particle_steps_per_second = 0.0;
+    std::uint64_t steps = 0;
+    int threads = 0;
+  };
+  std::optional<Cost> cost;
 };
 
 struct ScalingOptions {
