@@ -45,6 +45,10 @@ void plot_cavity(const Cavity& cavity, const std::vector<std::filesystem::path>&
   if (boundary.empty()) boundary.push_back({NAN, NAN});
   script += io::gnuplot_datablock("boundary", boundary);
 
+  // The colour scale stops at φ = 0.7, above any random packing of spheres: the few nodes
+  // beside the axis of an (r, z) grid average over rings holding a grain or two and scatter
+  // to φ > 1, which would otherwise squeeze the bed's φ ≈ 0.55 into the pale half of the scale.
+  constexpr double kColourTop = 0.7;
   const ConeFit& cone = cavity.cone;
   std::string title =
       fmt::format("t = {:.4g} s, cavity where φ < {:g}", cavity.time, cavity.threshold);
@@ -67,13 +71,13 @@ void plot_cavity(const Cavity& cavity, const std::vector<std::filesystem::path>&
   script += fmt::format(
       "set title \"{}\" noenhanced\n"
       "set xlabel 'r (mm)'\nset ylabel 'z (mm)'\nset cblabel 'volume fraction'\n"
-      "set size ratio -1\nset xrange [{}:{}]\nset yrange [{}:{}]\nset cbrange [0:*]\n"
+      "set size ratio -1\nset xrange [{}:{}]\nset yrange [{}:{}]\nset cbrange [0:{}]\n"
       "set palette defined (0 '#ffffff', 1 '#6baed6', 2 '#08306b')\n"
       "set key top right box opaque\n"
       "set object 1 circle at 0,{} size {} front fillstyle empty border lc rgb '#ff7f0e' lw 2\n"
       "plot $phi using 1:2:3 with image notitle, "
       "$boundary using 1:2 with points pt 7 ps 0.5 lc rgb '#2ca02c' title 'cavity boundary'{}\n",
-      title, -r_max, r_max, z_low, z_high, kMillimetre * cavity.projectile_position.z(),
+      title, -r_max, r_max, z_low, z_high, kColourTop, kMillimetre * cavity.projectile_position.z(),
       kMillimetre * cavity.projectile_radius, cone_plot);
   const double aspect = (z_high - z_low) / std::max(2.0 * r_max, 1e-9);
   io::render_gnuplot(script, outputs, 900,
