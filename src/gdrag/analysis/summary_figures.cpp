@@ -20,7 +20,14 @@ std::vector<std::filesystem::path> render(const std::string& script,
                                           int height = 650) {
   const std::vector<std::filesystem::path> files = {out_dir / (stem + ".png"),
                                                     out_dir / (stem + ".svg")};
-  io::render_gnuplot(script, files, width, height);
+  // Okabe and Ito's colours, which stay apart for colour-blind readers and in print; gnuplot's
+  // own fifth colour (yellow) is hard to see on white.
+  std::string colours;
+  int type = 1;
+  for (const char* colour :
+       {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#7F7F7F"})
+    colours += fmt::format("set linetype {} lc rgb '{}'\n", type++, colour);
+  io::render_gnuplot(colours + script, files, width, height);
   return files;
 }
 
