@@ -29,6 +29,11 @@ Prediction predict_impact(const PredictionInput& in) {
     require_positive(*in.cgd, "--cgd");
     p.cgd = *in.cgd;
     p.cgd_law = "given";
+  } else if (in.measured) {
+    const double k = in.k.value_or(in.measured->k), c_inf = in.c_inf.value_or(in.measured->c_inf);
+    p.cgd = k / in.v0 + c_inf;
+    p.cgd_law = fmt::format("{}: C'_gd = k/v0 + C_inf = {:.4g}/{} + {:.4g}",
+                            in.measured->description, k, in.v0, c_inf);
   } else if (microgravity) {
     p.cgd = 1.2;
     p.cgd_law = "paper, microgravity: C_gd = 1.2";
@@ -42,6 +47,8 @@ Prediction predict_impact(const PredictionInput& in) {
     if (!(std::isfinite(*in.kappa) && *in.kappa >= 0.0))
       fail("--kappa must be zero or positive (got {})", *in.kappa);
     p.kappa = *in.kappa;
+  } else if (in.measured) {
+    p.kappa = in.measured->kappa;
   } else if (!microgravity) {
     fail(
         "--kappa is needed at g = {} m/s²: the paper publishes no value for the depth term "

@@ -1,7 +1,7 @@
 #pragma once
 // The forward model for planning a landing or a penetrator: from the projectile, the bed and the
 // gravity to v(z), z(t), the stopping depth and time (or that it never stops) and when it reaches
-// a given depth. Defaults follow the paper's laws:
+// a given depth. Defaults follow the paper's laws, or a law gdrag measured (measured_law.hpp):
 //   microgravity (g̃ < 0.01): C_gd = 1.2 (experiment, 1.2 ± 0.2), κ = 0;
 //   with gravity: C'_gd = k/v0 + C∞, k = 2.1 m/s, C∞ = 1.3 (the average of the paper's 1 g fits);
 //   κ has no published value, so with gravity it must be given.
@@ -10,6 +10,7 @@
 #include <string>
 
 #include "gdrag/analysis/drag_law.hpp"
+#include "gdrag/analysis/measured_law.hpp"
 
 namespace gdrag::analysis {
 
@@ -18,7 +19,10 @@ struct PredictionInput {
   std::optional<double> cgd;       // fixes C_gd, else the paper's law
   std::optional<double> k;         // m/s, in C'_gd = k/v0 + C∞ (default 2.1)
   std::optional<double> c_inf;     // default 1.3
-  std::optional<double> kappa;     // N/m; required when g̃ ≥ 0.01
+  std::optional<double> kappa;     // N/m; required when g̃ ≥ 0.01 (unless `measured`)
+  // gdrag's own law at this gravity (interpolate_measured_law) in place of the paper's; the
+  // values given above still win over it.
+  std::optional<InterpolatedLaw> measured;
   std::optional<double> depth;     // m: report when this depth is reached
   std::optional<double> interval;  // s between output rows (default: m/(γ v0)/200)
   double earth_gravity = 9.81;

@@ -39,14 +39,18 @@ io::Json mean_json(const MeanValue& m) {
   return {{"mean", m.mean}, {"error", m.error}, {"spread", m.spread}, {"runs", m.points}};
 }
 
-io::Json laws_json(const ScalingLaws& laws) {
+io::Json laws_json(const ScalingLaws& laws, const std::vector<RunRecord>& runs) {
   io::Json json;
   io::Json groups = io::Json::array();
-  for (const DragGroup& g : laws.groups)
+  for (const DragGroup& g : laws.groups) {
+    io::Json names = io::Json::array();
+    for (std::size_t i : g.runs) names.push_back(runs[i].name);
     groups.push_back({{"g_tilde", g.g_tilde},
                       {"bulk_density", g.bulk_density},
+                      {"runs", names},
                       {"cgd", mean_json(g.cgd)},
                       {"inverse_speed_fit", optional_line(g.inverse_speed)}});
+  }
   json["cgd_groups"] = groups;
   json["k"] = laws.k ? mean_json(*laws.k) : io::Json(nullptr);
   json["c_inf"] = laws.c_inf ? mean_json(*laws.c_inf) : io::Json(nullptr);
@@ -258,7 +262,7 @@ Summary summarize_runs(const std::vector<std::filesystem::path>& dirs,
                                             : io::Json(nullptr)},
                     {"fit", run.analysis ? analysis_to_json(*run.analysis) : io::Json(nullptr)},
                     {"error", run.error.empty() ? io::Json(nullptr) : io::Json(run.error)}});
-  io::write_json(json, {{"runs", runs}, {"laws", laws_json(summary.laws)}});
+  io::write_json(json, {{"runs", runs}, {"laws", laws_json(summary.laws, summary.runs)}});
   summary.files = {csv, md, json};
   if (options.figures) {
     const auto figures = write_summary_figures(summary.runs, summary.laws, options, out_dir);
