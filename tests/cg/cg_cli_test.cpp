@@ -90,9 +90,10 @@ TEST(CavityCommand, ReportsTheConeAndDrawsIt) {
   test::TempDir dir;
   const io::Snapshot s = test::cone_bed(21.0 * std::numbers::pi / 180.0, 0.06);
   io::write_snapshot(dir / "s.vtp", s);
+  io::write_snapshot(dir / "t.vtp", s);  // a series of two: the cone's plot over time
   const bool plot = io::gnuplot_available();
   const auto result =
-      test::run_gdrag(fmt::format("cavity {0}/s.vtp --threshold 0.19 --out {0}/out{1}",
+      test::run_gdrag(fmt::format("cavity {0}/s.vtp {0}/t.vtp --threshold 0.19 --out {0}/out{1}",
                                   dir.path().string(), plot ? "" : " --no-plot"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("alpha = "));
@@ -103,5 +104,6 @@ TEST(CavityCommand, ReportsTheConeAndDrawsIt) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / "cavity.csv"));
   if (plot) {
     EXPECT_GT(std::filesystem::file_size(dir.path() / "out" / "s_cavity.png"), 1000u);
+    EXPECT_GT(std::filesystem::file_size(dir.path() / "out" / "cone.png"), 1000u);
   }
 }

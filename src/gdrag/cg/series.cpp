@@ -102,6 +102,8 @@ CavitySeriesResult measure_cavity_series(const std::vector<std::filesystem::path
   }
   result.options = options;
   result.speeds = front_speeds(result.cavities);
+  if (plot && result.cavities.size() > 1)
+    plot_cone_series(result.cavities, result.speeds, {out_dir / "cone.png"});
 
   const double degrees = 180.0 / std::numbers::pi;
   io::write_file_atomically(out_dir / "cavity.csv", [&](std::ostream& out) {
