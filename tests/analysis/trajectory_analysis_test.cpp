@@ -38,6 +38,25 @@ TEST(TrajectoryAnalysis, OnsetFallsOnTheEntrySample) {
   }
 }
 
+// A simulation's contact force is exactly zero before the first touch, then as spiky as the
+// grains' collisions: here spikes ±30 times a light bed's drag, which hide its onset from a test
+// of 5σ of the noise. The first non-zero force is the onset.
+TEST(TrajectoryAnalysis, ASimulationsOnsetIsItsFirstContact) {
+  SyntheticImpact spec = imu_like(0.0, 1.5, 3);
+  spec.with_force = true;
+  spec.noise = {0.0, 0.0, 0.0};
+  io::Trajectory t = synthesize_drag_trajectory(spec);
+  const double entry = t.meta.extra["synthetic"]["entry_time"].get<double>();
+  std::size_t first = 0;
+  while (t.samples[first].force.z() == 0.0) ++first;
+  ASSERT_NEAR(t.samples[first].time, entry, 1.0 / spec.sample_rate);
+  for (std::size_t i = first; i < t.samples.size(); ++i)
+    t.samples[i].force.z() *= (i % 2 == 0) ? 31.0 : -29.0;
+  const TrajectoryAnalysis a = analyze_trajectory(t, {}, "spiky");
+  EXPECT_EQ(a.onset.method, "contact");
+  EXPECT_EQ(a.onset.time, t.samples[first].time);
+}
+
 TEST(TrajectoryAnalysis, WindowEndsAtRestOrAboveTheFloor) {
   SyntheticImpact stopping = imu_like(9.81, 1.0, 5);
   stopping.kappa = 6.0;  // stops near 4 cm, well above the floor

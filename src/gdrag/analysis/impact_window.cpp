@@ -78,6 +78,19 @@ Onset detect_onset(const VerticalMotion& motion, double gravity, const OnsetOpti
     onset.method = "given";
     return onset;
   }
+  // A simulation's contact force is exactly zero until the first grain touches: that sample is
+  // the onset, whatever the flow's noise after it (a light bed's drag can stay below 5σ of the
+  // collisions' spikes). A measured force is never exactly zero, and goes to the test below.
+  if (motion.force_source == ForceSource::force_column && n > 1 && motion.drag_force[0] == 0.0) {
+    const auto touch = std::find_if(motion.drag_force.begin(), motion.drag_force.end(),
+                                    [](double f) { return f != 0.0; });
+    if (touch != motion.drag_force.end()) {
+      onset.index = static_cast<std::size_t>(touch - motion.drag_force.begin());
+      onset.time = motion.time[onset.index];
+      onset.method = "contact";
+      return onset;
+    }
+  }
   const std::size_t reference = std::min(reference_count(n), n);
   std::vector<double> signal(n);
   if (motion.force_source != ForceSource::velocity_derivative) {

@@ -35,7 +35,7 @@ struct OnsetOptions {
 struct Onset {
   std::size_t index = 0;
   double time = 0.0;
-  std::string method;      // "acceleration", "velocity" or "given"
+  std::string method;      // "contact", "acceleration", "velocity" or "given"
   double noise = 0.0;      // free-flight noise of the signal (m/s² or m/s)
   double threshold = 0.0;  // the departure that counted
 };
