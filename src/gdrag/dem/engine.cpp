@@ -1021,7 +1021,7 @@ void Engine::block_pair_forces(std::uint32_t block, bool advance_springs, ShareT
     double overlap_of[kChunk];
     for (std::uint32_t n = 0; n < lanes; ++n) {
       // pair_geometry's work, in plain doubles, from what the sieve and the gather hold (the
-      // radii are not loaded again: that measured 4 % slower in session 10).
+      // radii are not loaded again: loading them measured 4 % slower on the 50k bed).
       const double reach = near_ri[n] + near_rj[n];
       const double dist = std::sqrt(near_dist2[n]);
       const double overlap = reach - dist;
