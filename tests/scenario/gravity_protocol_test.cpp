@@ -90,8 +90,7 @@ settle_time_limit = 0.25
   EXPECT_TRUE(report.details["settled"].get<bool>()) << report.ended_by;
   EXPECT_EQ(report.details["settled_by"], "steady") << report.ended_by;
   // Earliest check √(2 d / g) = 26 ms, then one 50 ms window; 1 ms checks.
-  EXPECT_NEAR(report.simulated_time, std::sqrt(2 * 0.0034 / 9.81) + spec.bed.settle_window,
-              0.003);
+  EXPECT_NEAR(report.simulated_time, std::sqrt(2 * 0.0034 / 9.81) + spec.bed.settle_window, 0.003);
   EXPECT_NEAR(engine.particles().velocity[0].x(), 0.05, 1e-6);  // no friction: still sliding
 }
 

@@ -7,14 +7,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "gdrag/analysis/scaling_laws.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/json_file.hpp"
 
 namespace gdrag::analysis {
 namespace {
-
-// A group of a summary is microgravity below this g̃, as in ScalingOptions.
-constexpr double kMicrogravity = 0.01;
 
 const io::Json& member(const io::Json& object, const char* key, const std::string& where,
                        const std::filesystem::path& file) {
@@ -42,8 +40,8 @@ std::string unfitted_note(const MeasuredLaw& law) {
 MeasuredLaw read_measured_law(const std::filesystem::path& file, const std::string& bed) {
   const io::Json summary = io::read_json(file);
   const io::Json& runs = member(summary, "runs", "the file", file);
-  const io::Json& groups = member(member(summary, "laws", "the file", file), "cgd_groups",
-                                  "laws", file);
+  const io::Json& groups =
+      member(member(summary, "laws", "the file", file), "cgd_groups", "laws", file);
   if (!runs.is_array() || !groups.is_array())
     fail("{}: 'runs' and 'laws.cgd_groups' must be arrays", file.string());
   std::map<std::string, const io::Json*> run_by_name;
@@ -59,12 +57,10 @@ MeasuredLaw read_measured_law(const std::filesystem::path& file, const std::stri
   law.bed = bed;
   if (bed.empty()) {
     if (beds.size() != 1)
-      fail("{} holds the beds {}: say which one with --bed", file.string(),
-           fmt::join(beds, ", "));
+      fail("{} holds the beds {}: say which one with --bed", file.string(), fmt::join(beds, ", "));
     law.bed = beds.front();
   } else if (std::find(beds.begin(), beds.end(), bed) == beds.end()) {
-    fail("{} has no runs of the bed '{}' (it holds {})", file.string(), bed,
-         fmt::join(beds, ", "));
+    fail("{} has no runs of the bed '{}' (it holds {})", file.string(), bed, fmt::join(beds, ", "));
   }
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const io::Json& group = groups[i];
@@ -83,7 +79,7 @@ MeasuredLaw read_measured_law(const std::filesystem::path& file, const std::stri
     p.g_tilde = number(group, "g_tilde", where, file);
     p.bulk_density = number(group, "bulk_density", where, file);
     p.runs = members.size();
-    if (p.g_tilde < kMicrogravity) {
+    if (is_microgravity(p.g_tilde, ScalingOptions{})) {
       p.c_inf = number(member(group, "cgd", where, file), "mean", where + ".cgd", file);
     } else {
       const io::Json& fit = member(group, "inverse_speed_fit", where, file);
@@ -106,9 +102,10 @@ MeasuredLaw read_measured_law(const std::filesystem::path& file, const std::stri
             [](const MeasuredPoint& a, const MeasuredPoint& b) { return a.g_tilde < b.g_tilde; });
   for (std::size_t i = 1; i < law.points.size(); ++i)
     if (law.points[i].g_tilde == law.points[i - 1].g_tilde)
-      fail("{}: the bed '{}' has two groups at g̃ = {} (two bulk densities): give a table of one "
-           "bed per gravity",
-           file.string(), law.bed, law.points[i].g_tilde);
+      fail(
+          "{}: the bed '{}' has two groups at g̃ = {} (two bulk densities): give a table of one "
+          "bed per gravity",
+          file.string(), law.bed, law.points[i].g_tilde);
   return law;
 }
 
@@ -116,11 +113,12 @@ InterpolatedLaw interpolate_measured_law(const MeasuredLaw& law, double g_tilde)
   const std::vector<MeasuredPoint>& p = law.points;
   const double lo = p.front().g_tilde, hi = p.back().g_tilde;
   // A microgravity group stands for every g̃ below the microgravity limit.
-  const double lowest = lo < kMicrogravity ? 0.0 : lo;
+  const double lowest = is_microgravity(lo, ScalingOptions{}) ? 0.0 : lo;
   if (!(g_tilde >= lowest - 1e-12 && g_tilde <= hi + 1e-12))
-    fail("{}: the bed '{}' was measured at g̃ from {} to {}; g̃ = {:.4g} lies outside and gdrag "
-         "does not extrapolate its measurements{}",
-         law.source.string(), law.bed, lowest, hi, g_tilde, unfitted_note(law));
+    fail(
+        "{}: the bed '{}' was measured at g̃ from {} to {}; g̃ = {:.4g} lies outside and gdrag "
+        "does not extrapolate its measurements{}",
+        law.source.string(), law.bed, lowest, hi, g_tilde, unfitted_note(law));
   std::size_t upper = 0;
   while (upper + 1 < p.size() && p[upper].g_tilde < g_tilde) ++upper;
   const std::size_t lower = upper > 0 && p[upper].g_tilde > g_tilde ? upper - 1 : upper;
@@ -136,8 +134,8 @@ InterpolatedLaw interpolate_measured_law(const MeasuredLaw& law, double g_tilde)
   out.bulk_density = mix(&MeasuredPoint::bulk_density);
   out.description =
       lower == upper
-          ? fmt::format("gdrag's measured law for {} at g̃ = {} ({})", law.bed,
-                        p[lower].g_tilde, law.source.string())
+          ? fmt::format("gdrag's measured law for {} at g̃ = {} ({})", law.bed, p[lower].g_tilde,
+                        law.source.string())
           : fmt::format(
                 "gdrag's measured law for {}, linear in g̃ between its runs at g̃ = {} and {} ({})",
                 law.bed, p[lower].g_tilde, p[upper].g_tilde, law.source.string());

@@ -16,10 +16,10 @@ namespace gdrag::analysis {
 
 struct PredictionInput {
   double gravity = 0.0, bulk_density = 0.0, diameter = 0.0, mass = 0.0, v0 = 0.0;  // SI
-  std::optional<double> cgd;       // fixes C_gd, else the paper's law
-  std::optional<double> k;         // m/s, in C'_gd = k/v0 + C∞ (default 2.1)
-  std::optional<double> c_inf;     // default 1.3
-  std::optional<double> kappa;     // N/m; required when g̃ ≥ 0.01 (unless `measured`)
+  std::optional<double> cgd;    // fixes C_gd, else the paper's law
+  std::optional<double> k;      // m/s, in C'_gd = k/v0 + C∞ (default 2.1)
+  std::optional<double> c_inf;  // default 1.3
+  std::optional<double> kappa;  // N/m; required when g̃ ≥ 0.01 (unless `measured`)
   // gdrag's own law at this gravity (interpolate_measured_law) in place of the paper's; the
   // values given above still win over it.
   std::optional<InterpolatedLaw> measured;

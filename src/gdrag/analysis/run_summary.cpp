@@ -11,13 +11,27 @@
 namespace gdrag::analysis {
 namespace {
 
-const std::vector<std::string> kColumns = {"run",        "material",     "bed",
-                                           "g_tilde",    "bulk_density", "v0",
-                                           "v0_err",     "gamma",        "gamma_err",
-                                           "kappa",      "kappa_err",    "cgd",
-                                           "cgd_err",    "stress_slope", "stress_slope_err",
-                                           "peak_force", "peak_time",    "peak_per_density",
-                                           "points",     "status",       "wall_time",
+const std::vector<std::string> kColumns = {"run",
+                                           "material",
+                                           "bed",
+                                           "g_tilde",
+                                           "bulk_density",
+                                           "v0",
+                                           "v0_err",
+                                           "gamma",
+                                           "gamma_err",
+                                           "kappa",
+                                           "kappa_err",
+                                           "cgd",
+                                           "cgd_err",
+                                           "stress_slope",
+                                           "stress_slope_err",
+                                           "peak_force",
+                                           "peak_time",
+                                           "peak_per_density",
+                                           "points",
+                                           "status",
+                                           "wall_time",
                                            "particle_steps_per_second"};
 
 std::string text_label(const io::Json& labels, const char* key, const std::string& fallback) {
@@ -76,7 +90,8 @@ std::vector<std::string> table_row(const RunRecord& run) {
     row[1] = run.material;
     row[2] = run.bed;
     row[3] = fmt::format("{}", run.g_tilde);
-    row[kColumns.size() - 3] = "failed: " + run.error;
+    const auto status = std::find(kColumns.begin(), kColumns.end(), "status");
+    row[static_cast<std::size_t>(status - kColumns.begin())] = "failed: " + run.error;
     return row;
   }
   const TrajectoryAnalysis& a = *run.analysis;
@@ -123,10 +138,9 @@ std::string markdown(const std::vector<RunRecord>& runs, const ScalingLaws& laws
       "κ (N/m) | stress slope | F_p (N) | status | wall (s) | particle-steps/s |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunRecord& run : runs) {
-    const std::string cost =
-        run.cost ? fmt::format("{:.1f} | {:.3g}", run.cost->wall_time,
-                               run.cost->particle_steps_per_second)
-                 : " | ";
+    const std::string cost = run.cost ? fmt::format("{:.1f} | {:.3g}", run.cost->wall_time,
+                                                    run.cost->particle_steps_per_second)
+                                      : " | ";
     if (!run.analysis) {
       md += fmt::format("| {} | {} | {:.3g} | | | | | | | failed: {} | {} |\n", run.name,
                         run.material, run.g_tilde, run.error, cost);

@@ -78,9 +78,9 @@ std::vector<double> speeds_of(const std::vector<RunRecord>& runs) {
   for (const RunRecord& run : runs)
     if (run.analysis) v0.push_back(run.analysis->fit.v0);
   std::sort(v0.begin(), v0.end());
-  v0.erase(std::unique(v0.begin(), v0.end(),
-                       [](double a, double b) { return std::abs(a - b) < 0.005; }),
-           v0.end());
+  v0.erase(
+      std::unique(v0.begin(), v0.end(), [](double a, double b) { return std::abs(a - b) < 0.005; }),
+      v0.end());
   return v0;
 }
 
@@ -124,12 +124,12 @@ std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& law
           plots.empty() ? "" : ", ", i, colour, i, colour,
           gnuplot_quote(fmt::format("v_0 = {:.2f}", a.fit.v0)));
     }
-    script += fmt::format("set title {}\nplot {}\n",
-                          gnuplot_quote(runs[g.runs.front()].material.empty()
-                                            ? group_title(g)
-                                            : runs[g.runs.front()].material + ", " +
-                                                  group_title(g)),
-                          plots);
+    script +=
+        fmt::format("set title {}\nplot {}\n",
+                    gnuplot_quote(runs[g.runs.front()].material.empty()
+                                      ? group_title(g)
+                                      : runs[g.runs.front()].material + ", " + group_title(g)),
+                    plots);
   }
   return script + "unset multiplot\n";
 }
@@ -170,8 +170,8 @@ std::string cgd_script(const std::vector<RunRecord>& runs, const ScalingLaws& la
                            gnuplot_quote(group_title(g)));
       if (g.g_tilde > 0 && g.inverse_speed)
         plots += fmt::format(
-            ", {}/x + {} lw 1.5 lc {} title {}", g.inverse_speed->slope,
-            g.inverse_speed->intercept, k + 1,
+            ", {}/x + {} lw 1.5 lc {} title {}", g.inverse_speed->slope, g.inverse_speed->intercept,
+            k + 1,
             gnuplot_quote(fmt::format("g̃ = {:.3g}: k = {:.2f} m/s, C_∞ = {:.2f}", g.g_tilde,
                                       g.inverse_speed->slope, g.inverse_speed->intercept)));
     }
@@ -209,12 +209,10 @@ std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws&
     if (m == materials.end()) m = materials.insert(materials.end(), runs[i].material);
     script += io::gnuplot_datablock(fmt::format("s{}", i), thin_rows(rows, kPointsPerCurve));
     plots += fmt::format(
-        "{}$s{} using 1:2 with points pt {} ps 0.45 lc {} title {}", plots.empty() ? "" : ", ",
-        i, 7 + 2 * ((m - materials.begin()) % 3),
-        speed_colour(speeds, runs[i].analysis->fit.v0),
+        "{}$s{} using 1:2 with points pt {} ps 0.45 lc {} title {}", plots.empty() ? "" : ", ", i,
+        7 + 2 * ((m - materials.begin()) % 3), speed_colour(speeds, runs[i].analysis->fit.v0),
         gnuplot_quote(fmt::format("{}{}v_0 = {:.2f}", runs[i].material,
-                                  runs[i].material.empty() ? "" : ", ",
-                                  runs[i].analysis->fit.v0)));
+                                  runs[i].material.empty() ? "" : ", ", runs[i].analysis->fit.v0)));
   }
   if (laws.stress_through_zero)
     plots += fmt::format(

@@ -94,17 +94,17 @@ void plot_cone_series(const std::vector<Cavity>& series, const std::vector<Front
     if (f.levels >= min_levels) fronts.push_back({f.time, f.ratio});
   if (cones.empty()) cones.push_back({NAN, NAN, NAN});
   if (fronts.empty()) fronts.push_back({NAN, NAN});
-  const std::string script = io::gnuplot_datablock("cones", cones) +
-                             io::gnuplot_datablock("fronts", fronts) +
-                             fmt::format(
-                                 "set grid\nset key below\nset xlabel 't (s)'\n"
-                                 "set ylabel 'tan(α/2), v_f/v'\nset yrange [0:0.4]\n"
-                                 "plot $cones using 1:2:3 with yerrorbars pt 7 lc rgb '#0072B2' "
-                                 "title 'tan(α/2) of the fitted cone (≥ {} levels)', "
-                                 "$fronts using 1:2 with linespoints pt 5 lc rgb '#D55E00' "
-                                 "title 'front speed over projectile speed, v_f/v', "
-                                 "0.2 dt 2 lc rgb '#303030' title 'paper: v_f/v = tan(α/2) ≈ 0.2'\n",
-                                 min_levels);
+  const std::string script =
+      io::gnuplot_datablock("cones", cones) + io::gnuplot_datablock("fronts", fronts) +
+      fmt::format(
+          "set grid\nset key below\nset xlabel 't (s)'\n"
+          "set ylabel 'tan(α/2), v_f/v'\nset yrange [0:0.4]\n"
+          "plot $cones using 1:2:3 with yerrorbars pt 7 lc rgb '#0072B2' "
+          "title 'tan(α/2) of the fitted cone (≥ {} levels)', "
+          "$fronts using 1:2 with linespoints pt 5 lc rgb '#D55E00' "
+          "title 'front speed over projectile speed, v_f/v', "
+          "0.2 dt 2 lc rgb '#303030' title 'paper: v_f/v = tan(α/2) ≈ 0.2'\n",
+          min_levels);
   io::render_gnuplot(script, outputs, 800, 550);
 }
 

@@ -35,8 +35,8 @@ void add_predict_command(CLI::App& app) {
   cmd->add_option("--plot", *plot, "draw v(z) and z(t) (.png or .svg)");
   set_action(*cmd, [in, out, plot, table, bed] {
     if (!table->empty()) {
-      in->measured = analysis::interpolate_measured_law(
-          analysis::read_measured_law(*table, *bed), in->gravity / in->earth_gravity);
+      in->measured = analysis::interpolate_measured_law(analysis::read_measured_law(*table, *bed),
+                                                        in->gravity / in->earth_gravity);
       const double ratio = in->bulk_density / in->measured->bulk_density;
       if (ratio < 0.9 || ratio > 1.1)
         fmt::print(stderr,

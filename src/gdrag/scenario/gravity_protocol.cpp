@@ -35,10 +35,12 @@ class SettleCriterion {
       diameter += 2 * p.radius[k];
     }
     const double n = static_cast<double>(std::max<std::size_t>(p.size(), 1));
-    energy_scale_ = (mass / n) * g * (diameter / n);
-    earliest_ = g > 0 ? std::sqrt(2 * (diameter / n) / g) : INFINITY;
+    mean_diameter_ = diameter / n;
+    energy_scale_ = (mass / n) * g * mean_diameter_;
+    earliest_ = g > 0 ? std::sqrt(2 * mean_diameter_ / g) : INFINITY;
   }
   bool possible() const { return std::isfinite(earliest_); }
+  double mean_diameter() const { return mean_diameter_; }
   double earliest() const { return earliest_; }
   // Mean kinetic energy per grain over m̄ g d̄.
   double kinetic_ratio(const dem::Engine& engine) const {
@@ -49,6 +51,7 @@ class SettleCriterion {
   }
 
  private:
+  double mean_diameter_ = 0.0;
   double energy_scale_ = 0.0;
   double earliest_ = INFINITY;
 };
@@ -69,16 +72,15 @@ class SteadinessWatch {
     while (samples_.size() > 2 && samples_[1].time <= t - window_) samples_.pop_front();
   }
   bool steady() const {
-    if (samples_.size() < 4 || samples_.front().time > samples_.back().time - window_)
-      return false;
+    if (samples_.size() < 4 || samples_.front().time > samples_.back().time - window_) return false;
     if (height_range() >= height_tolerance_) return false;
     const std::size_t half = samples_.size() / 2;
     return median_energy(half, samples_.size()) >= kEnergyHold * median_energy(0, half);
   }
   double height_range() const {
-    const auto [lo, hi] = std::minmax_element(
-        samples_.begin(), samples_.end(),
-        [](const Sample& a, const Sample& b) { return a.height < b.height; });
+    const auto [lo, hi] =
+        std::minmax_element(samples_.begin(), samples_.end(),
+                            [](const Sample& a, const Sample& b) { return a.height < b.height; });
     return hi->height - lo->height;
   }
 
@@ -95,12 +97,6 @@ class SteadinessWatch {
   double window_, height_tolerance_;
   std::deque<Sample> samples_;
 };
-
-double mean_diameter(const dem::ParticleStore& p) {
-  double sum = 0.0;
-  for (double r : p.radius) sum += 2 * r;
-  return sum / static_cast<double>(std::max<std::size_t>(p.size(), 1));
-}
 
 double mean_height(const dem::ParticleStore& p, double floor_z) {
   double sum = 0.0;
@@ -164,7 +160,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
   progress.begin("settle", bed.settle_time_limit, engine.particles().size());
   double ratio = INFINITY;
   int calm_checks = 0;
-  const double diameter = mean_diameter(engine.particles());
+  const double diameter = criterion.mean_diameter();
   SteadinessWatch steadiness(bed.settle_window, bed.settle_height_change * diameter);
   std::string settled_by;
   io::Json history = {{"time", io::Json::array()},

@@ -31,9 +31,9 @@ struct BedSpec {
   // ... or when the bed has stopped settling: over the last settle_window its mean height moved
   // by less than settle_height_change mean diameters and its kinetic energy stopped falling
   // (a bed whose grains keep some motion that no longer compacts it; both *assumed*).
-  double settle_window = 0.05;          // s
-  double settle_height_change = 1e-3;   // mean grain diameters over the window
-  double settle_time_limit = 2.0;  // s; a bed not settled by then is used as it is, with a note
+  double settle_window = 0.05;         // s
+  double settle_height_change = 1e-3;  // mean grain diameters over the window
+  double settle_time_limit = 2.0;      // s; a bed not settled by then is used as it is, with a note
 };
 
 struct RelaxationSpec {
