@@ -50,6 +50,23 @@ TEST(CampaignSpec, ReadsTheSweepWithPathsBesideTheFile) {
   EXPECT_FALSE(spec.summary.figures);
 }
 
+TEST(CampaignSpec, NumbersAreWrittenShortestAndStayFloats) {
+  test::TempDir dir;
+  const CampaignSpec spec =
+      write_campaign(dir, replaced(kCampaign, R"("output.trajectory_rate" = 2000)",
+                                   R"("a.friction" = 0.3
+"b.dt" = 1.3e-5
+"c.one" = 1.0
+"d.vector" = [0.0, 0.1, -9.81]
+"e.count" = 3)"));
+  std::vector<std::string> texts;
+  for (const auto& o : spec.common_overrides) texts.push_back(io::to_assignment(o));
+  // toml++ alone writes 0.29999999999999999 and 1.2999999999999999e-05; "1" would read as an
+  // integer.
+  EXPECT_THAT(texts, ElementsAre("a.friction=0.3", "b.dt=1.3e-05", "c.one=1.0",
+                                 "d.vector=[0.0, 0.1, -9.81]", "e.count=3"));
+}
+
 TEST(CampaignPlan, OneBedPerGravityAndOneRunPerPoint) {
   test::TempDir dir;
   const CampaignSpec spec = write_campaign(dir);

@@ -29,6 +29,19 @@ std::string toml_text(const toml::node& node, const io::ConfigTable& table,
     }
     return out + "\"";
   }
+  if (const auto* number = node.as_floating_point()) {
+    // The shortest text that reads back exactly (0.3, where toml++ writes 0.29999999999999999),
+    // with a point or an exponent so that it stays a float ('n' covers inf and nan).
+    std::string out = fmt::format("{}", number->get());
+    if (out.find_first_of(".en") == std::string::npos) out += ".0";
+    return out;
+  }
+  if (const auto* array = node.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < array->size(); ++i)
+      out += (i == 0 ? "" : ", ") + toml_text(*array->get(i), table, key);
+    return out + "]";
+  }
   std::ostringstream out;
   node.visit([&](const auto& value) { out << value; });
   return out.str();
