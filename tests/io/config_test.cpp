@@ -1,5 +1,7 @@
 #include "gdrag/io/config.hpp"
 
+#include <functional>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -33,6 +35,27 @@ TEST(Config, MissingAndMistypedValuesAreNamed) {
     EXPECT_THAT(e.what(), HasSubstr("particles[0].radius"));
   }
   EXPECT_THROW((void)particles[0]->vec3("position"), UserError);
+}
+
+std::string error_of(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, InfinityAndNanAreRefusedWhereverANumberIsRead) {
+  const auto doc = ConfigDocument::parse(
+      "[[particles]]\nradius = inf\nvelocity = [0, 0, -inf]\nmass = nan\n", "c.toml");
+  const auto& p = *doc.root().tables("particles")[0];
+  EXPECT_THAT(error_of([&] { (void)p.number("radius"); }),
+              HasSubstr("'particles[0].radius': expected a finite number, found inf"));
+  EXPECT_THAT(error_of([&] { (void)p.vec3("velocity"); }),
+              HasSubstr("'particles[0].velocity[2]': expected a finite number, found -inf"));
+  EXPECT_THAT(error_of([&] { (void)p.optional_number("mass"); }),
+              HasSubstr("'particles[0].mass': expected a finite number, found nan"));
 }
 
 TEST(Config, SyntaxErrorGivesLine) {

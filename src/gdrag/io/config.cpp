@@ -1,5 +1,6 @@
 #include "gdrag/io/config.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -36,7 +37,11 @@ const toml::node* ConfigTable::node(const std::string& key) const {
 }
 
 double ConfigTable::as_number(const toml::node& node, const std::string& key) const {
-  if (auto v = node.value_exact<double>()) return *v;
+  if (auto v = node.value_exact<double>()) {
+    // No setting means infinity or nan; letting them through ends in arithmetic far from the key.
+    if (!std::isfinite(*v)) fail_at(key, fmt::format("expected a finite number, found {}", *v));
+    return *v;
+  }
   if (auto v = node.value_exact<std::int64_t>()) return static_cast<double>(*v);
   fail_at(key, "expected a number");
 }
@@ -92,14 +97,10 @@ std::vector<double> ConfigTable::numbers(const std::string& key) const {
   const toml::array* array = n.as_array();
   if (array == nullptr) fail_at(key, "expected an array of numbers");
   std::vector<double> out;
-  for (const toml::node& element : *array) {
-    if (auto v = element.value_exact<double>()) {
-      out.push_back(*v);
-    } else if (auto i = element.value_exact<std::int64_t>()) {
-      out.push_back(static_cast<double>(*i));
-    } else {
-      fail_at(key, "expected an array of numbers");
-    }
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const toml::node& element = *array->get(i);
+    if (!element.is_number()) fail_at(key, "expected an array of numbers");
+    out.push_back(as_number(element, fmt::format("{}[{}]", key, i)));
   }
   return out;
 }
