@@ -1,21 +1,10 @@
 #include "gdrag/analysis/figures.hpp"
 
-#include <string_view>
-
 #include <fmt/format.h>
 
 #include "gdrag/io/gnuplot.hpp"
 
 namespace gdrag::analysis {
-
-std::vector<std::vector<double>> thin_rows(const std::vector<std::vector<double>>& rows,
-                                           std::size_t limit) {
-  if (rows.size() <= limit || limit < 2) return rows;
-  std::vector<std::vector<double>> thinned;
-  for (std::size_t k = 0; k < limit; ++k)
-    thinned.push_back(rows[k * (rows.size() - 1) / (limit - 1)]);
-  return thinned;
-}
 
 std::vector<std::vector<double>> model_curve(const DragLaw& law, double v0, double entry_depth,
                                              double from, double to, std::size_t count) {
@@ -27,25 +16,6 @@ std::vector<std::vector<double>> model_curve(const DragLaw& law, double v0, doub
   return rows;
 }
 
-std::string gnuplot_quote(const std::string& text) {
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') quoted += '\\';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
-
-std::string gnuplot_plain(const std::string& text) {
-  std::string escaped;
-  for (char c : text) {
-    // In a double-quoted string "\\_" reaches enhanced text as \_, a literal underscore.
-    if (std::string_view("_^{}@&~").find(c) != std::string_view::npos) escaped += "\\";
-    escaped += c;
-  }
-  return gnuplot_quote(escaped);
-}
-
 void plot_fit(const TrajectoryAnalysis& a, const std::vector<std::filesystem::path>& outputs) {
   std::vector<std::vector<double>> data, residuals;
   for (std::size_t k = 0; k < a.window.indices.size(); ++k) {
@@ -54,8 +24,8 @@ void plot_fit(const TrajectoryAnalysis& a, const std::vector<std::filesystem::pa
     residuals.push_back({a.window.depth[i], a.fit.residuals[k]});
   }
   const double z_end = data.back()[0];
-  std::string script = io::gnuplot_datablock("data", thin_rows(data, 2000));
-  script += io::gnuplot_datablock("residuals", thin_rows(residuals, 2000));
+  std::string script = io::gnuplot_datablock("data", io::thin_rows(data, 2000));
+  script += io::gnuplot_datablock("residuals", io::thin_rows(residuals, 2000));
   script += io::gnuplot_datablock(
       "model", model_curve(a.law(), a.fit.v0, a.entry_depth, a.entry_depth, z_end));
   const std::string label =
@@ -71,7 +41,7 @@ void plot_fit(const TrajectoryAnalysis& a, const std::vector<std::filesystem::pa
       "set ylabel 'residual (m/s)'\nunset key\n"
       "plot $residuals using 1:2 with points pt 7 ps 0.3 lc rgb '#5080c0', 0 lc rgb '#404040'\n"
       "unset multiplot\n",
-      gnuplot_plain(a.source), gnuplot_quote(label));
+      io::gnuplot_plain(a.source), io::gnuplot_quote(label));
   io::render_gnuplot(script, outputs);
 }
 
@@ -79,14 +49,14 @@ void plot_prediction(const DragMotion& motion, const std::string& title,
                      const std::vector<std::filesystem::path>& outputs) {
   std::vector<std::vector<double>> rows;
   for (const MotionSample& s : motion.samples) rows.push_back({s.time, s.depth, s.speed});
-  std::string script = io::gnuplot_datablock("path", thin_rows(rows, 2000));
+  std::string script = io::gnuplot_datablock("path", io::thin_rows(rows, 2000));
   script += fmt::format(
       "set multiplot layout 1,2 title {}\nset grid\nunset key\n"
       "set xlabel 'depth z (m)'\nset ylabel 'v (m/s)'\n"
       "plot $path using 2:3 with lines lw 2 lc rgb '#c03020'\n"
       "set xlabel 't (s)'\nset ylabel 'z (m)'\nset yrange [*:*] reverse\n"
       "plot $path using 1:2 with lines lw 2 lc rgb '#2060a0'\nunset multiplot\n",
-      gnuplot_quote(title));
+      io::gnuplot_quote(title));
   io::render_gnuplot(script, outputs, 1100, 500);
 }
 

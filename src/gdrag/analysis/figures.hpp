@@ -10,10 +10,6 @@
 
 namespace gdrag::analysis {
 
-// At most `limit` rows of `rows`, evenly spaced (figures need no 10⁵ points per curve).
-std::vector<std::vector<double>> thin_rows(const std::vector<std::vector<double>>& rows,
-                                           std::size_t limit);
-
 // The fitted law's v(z) over [from, to], `count` points.
 std::vector<std::vector<double>> model_curve(const DragLaw& law, double v0, double entry_depth,
                                              double from, double to, std::size_t count = 200);
@@ -25,10 +21,5 @@ void plot_fit(const TrajectoryAnalysis& analysis,
 // The prediction: v(z) and z(t).
 void plot_prediction(const DragMotion& motion, const std::string& title,
                      const std::vector<std::filesystem::path>& outputs);
-
-// gnuplot's string quoting for titles and labels.
-std::string gnuplot_quote(const std::string& text);
-// The same for text shown as it is (file and run names): no sub- or superscripts.
-std::string gnuplot_plain(const std::string& text);
 
 }  // namespace gdrag::analysis

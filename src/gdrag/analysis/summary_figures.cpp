@@ -113,7 +113,7 @@ std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& law
       const TrajectoryAnalysis& a = *runs[i].analysis;
       std::vector<std::vector<double>> data;
       for (std::size_t k : a.window.indices) data.push_back({a.window.depth[k], a.motion.speed[k]});
-      script += io::gnuplot_datablock(fmt::format("d{}", i), thin_rows(data, kPointsPerCurve));
+      script += io::gnuplot_datablock(fmt::format("d{}", i), io::thin_rows(data, kPointsPerCurve));
       script += io::gnuplot_datablock(
           fmt::format("m{}", i),
           model_curve(a.law(), a.fit.v0, a.entry_depth, a.entry_depth, data.back()[0], 100));
@@ -122,13 +122,13 @@ std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& law
           "{}$d{} using 1:2 with points pt 7 ps 0.35 lc {} notitle, "
           "$m{} using 1:2 with lines lw 2 lc {} title {}",
           plots.empty() ? "" : ", ", i, colour, i, colour,
-          gnuplot_quote(fmt::format("v_0 = {:.2f}", a.fit.v0)));
+          io::gnuplot_quote(fmt::format("v_0 = {:.2f}", a.fit.v0)));
     }
     script +=
         fmt::format("set title {}\nplot {}\n",
-                    gnuplot_quote(runs[g.runs.front()].material.empty()
-                                      ? group_title(g)
-                                      : runs[g.runs.front()].material + ", " + group_title(g)),
+                    io::gnuplot_quote(runs[g.runs.front()].material.empty()
+                                          ? group_title(g)
+                                          : runs[g.runs.front()].material + ", " + group_title(g)),
                     plots);
   }
   return script + "unset multiplot\n";
@@ -167,22 +167,22 @@ std::string cgd_script(const std::vector<RunRecord>& runs, const ScalingLaws& la
       script += io::gnuplot_datablock(fmt::format("g{}", k), rows);
       plots += fmt::format("{}$g{} using 1:2:3 with yerrorbars pt {} ps 1.2 lc {} title {}",
                            plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1,
-                           gnuplot_quote(group_title(g)));
+                           io::gnuplot_quote(group_title(g)));
       if (g.g_tilde > 0 && g.inverse_speed)
         plots += fmt::format(
             ", {}/x + {} lw 1.5 lc {} title {}", g.inverse_speed->slope, g.inverse_speed->intercept,
             k + 1,
-            gnuplot_quote(fmt::format("g̃ = {:.3g}: k = {:.2f} m/s, C_∞ = {:.2f}", g.g_tilde,
-                                      g.inverse_speed->slope, g.inverse_speed->intercept)));
+            io::gnuplot_quote(fmt::format("g̃ = {:.3g}: k = {:.2f} m/s, C_∞ = {:.2f}", g.g_tilde,
+                                          g.inverse_speed->slope, g.inverse_speed->intercept)));
     }
     if (laws.k && laws.c_inf)
       plots += fmt::format(", {}/x + {} dt 2 lw 2 lc rgb '#303030' title {}", laws.k->mean,
                            laws.c_inf->mean,
-                           gnuplot_quote(fmt::format("averaged: k = {:.2f} m/s, C_∞ = {:.2f}",
-                                                     laws.k->mean, laws.c_inf->mean)));
+                           io::gnuplot_quote(fmt::format("averaged: k = {:.2f} m/s, C_∞ = {:.2f}",
+                                                         laws.k->mean, laws.c_inf->mean)));
     plots += ", 1 dt 3 lc rgb '#204080' title 'ideal momentum transfer, 1'";
     plots += fmt::format(", {} dt 4 lc rgb '#a04020' title '1 + e'", 1.0 + e);
-    script += fmt::format("set title {}\nplot {}\n", gnuplot_plain(panel.title), plots);
+    script += fmt::format("set title {}\nplot {}\n", io::gnuplot_plain(panel.title), plots);
   }
   return script + "unset multiplot\n";
 }
@@ -207,18 +207,19 @@ std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws&
     if (rows.empty()) continue;
     auto m = std::find(materials.begin(), materials.end(), runs[i].material);
     if (m == materials.end()) m = materials.insert(materials.end(), runs[i].material);
-    script += io::gnuplot_datablock(fmt::format("s{}", i), thin_rows(rows, kPointsPerCurve));
-    plots += fmt::format(
-        "{}$s{} using 1:2 with points pt {} ps 0.45 lc {} title {}", plots.empty() ? "" : ", ", i,
-        7 + 2 * ((m - materials.begin()) % 3), speed_colour(speeds, runs[i].analysis->fit.v0),
-        gnuplot_quote(fmt::format("{}{}v_0 = {:.2f}", runs[i].material,
-                                  runs[i].material.empty() ? "" : ", ", runs[i].analysis->fit.v0)));
+    script += io::gnuplot_datablock(fmt::format("s{}", i), io::thin_rows(rows, kPointsPerCurve));
+    plots += fmt::format("{}$s{} using 1:2 with points pt {} ps 0.45 lc {} title {}",
+                         plots.empty() ? "" : ", ", i, 7 + 2 * ((m - materials.begin()) % 3),
+                         speed_colour(speeds, runs[i].analysis->fit.v0),
+                         io::gnuplot_quote(fmt::format("{}{}v_0 = {:.2f}", runs[i].material,
+                                                       runs[i].material.empty() ? "" : ", ",
+                                                       runs[i].analysis->fit.v0)));
   }
   if (laws.stress_through_zero)
     plots += fmt::format(
         ", {}*x dt 2 lw 2 lc rgb '#303030' title {}", laws.stress_through_zero->slope,
-        gnuplot_quote(fmt::format("slope {:.3f} ± {:.3f}", laws.stress_through_zero->slope,
-                                  laws.stress_through_zero->slope_err)));
+        io::gnuplot_quote(fmt::format("slope {:.3f} ± {:.3f}", laws.stress_through_zero->slope,
+                                      laws.stress_through_zero->slope_err)));
   if (plots.empty()) plots = "NaN notitle";
   if (plots.rfind(", ", 0) == 0) plots = plots.substr(2);
   script +=
@@ -253,15 +254,15 @@ std::string peak_script(const std::vector<RunRecord>& runs, const ScalingLaws& l
     script += io::gnuplot_datablock(fmt::format("p{}", k), rows);
     plots += fmt::format("{}$p{} using 1:2 with points pt {} ps 1.3 lc {} title {}",
                          plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1,
-                         gnuplot_quote(fmt::format("g̃ = {:.3g}", gravities[k])));
+                         io::gnuplot_quote(fmt::format("g̃ = {:.3g}", gravities[k])));
   }
   for (std::size_t k = 0; k < laws.peaks.size(); ++k) {
     const PeakLaw& p = laws.peaks[k];
     const auto it = std::find(gravities.begin(), gravities.end(), p.g_tilde);
     plots += fmt::format(", {}*(x/{})**{} lw 2 lc {} title {}", p.w, laws.peak_reference_speed,
                          p.beta, (it - gravities.begin()) + 1,
-                         gnuplot_quote(fmt::format("g̃ = {:.3g}: β = {:.2f} ± {:.2f}", p.g_tilde,
-                                                   p.beta, p.beta_err)));
+                         io::gnuplot_quote(fmt::format("g̃ = {:.3g}: β = {:.2f} ± {:.2f}", p.g_tilde,
+                                                       p.beta, p.beta_err)));
   }
   if (plots.empty()) plots = "NaN notitle";
   script +=

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/atomic_file.hpp"
@@ -61,6 +62,34 @@ void render_gnuplot(const std::string& commands, const std::vector<std::filesyst
     }
     std::filesystem::rename(image, output);
   }
+}
+
+std::vector<std::vector<double>> thin_rows(const std::vector<std::vector<double>>& rows,
+                                           std::size_t limit) {
+  if (rows.size() <= limit || limit < 2) return rows;
+  std::vector<std::vector<double>> thinned;
+  for (std::size_t k = 0; k < limit; ++k)
+    thinned.push_back(rows[k * (rows.size() - 1) / (limit - 1)]);
+  return thinned;
+}
+
+std::string gnuplot_quote(const std::string& text) {
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+std::string gnuplot_plain(const std::string& text) {
+  std::string escaped;
+  for (char c : text) {
+    // In a double-quoted string "\\_" reaches enhanced text as \_, a literal underscore.
+    if (std::string_view("_^{}@&~").find(c) != std::string_view::npos) escaped += "\\";
+    escaped += c;
+  }
+  return gnuplot_quote(escaped);
 }
 
 }  // namespace gdrag::io
