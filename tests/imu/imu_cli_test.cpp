@@ -2,6 +2,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "gdrag/io/gnuplot.hpp"
 #include "gdrag/io/json_file.hpp"
 #include "gdrag/io/trajectory.hpp"
 #include "support/test_support.hpp"
@@ -25,6 +32,9 @@ TEST(ImuCommands, SynthImuThenImuThenAlign) {
     EXPECT_TRUE(phases.at(key).is_number()) << key;
     EXPECT_TRUE(phases.at(std::string(key) + "_uncertainty").is_number()) << key;
   }
+  EXPECT_THAT(read_text(dir / "imu/samples.csv"),
+              ::testing::StartsWith("time,ax,ay,az,wx,wy,wz,bridged\n"));
+  if (io::gnuplot_available()) EXPECT_TRUE(std::filesystem::exists(dir / "imu/samples.png"));
   const io::Trajectory t = io::read_trajectory(dir / "imu/trajectory.csv");
   EXPECT_EQ(*t.meta.mass, 0.01572);
   EXPECT_EQ(*t.meta.gravity, 0.0);
@@ -34,6 +44,35 @@ TEST(ImuCommands, SynthImuThenImuThenAlign) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Same clock: the offset is within a sample (the IMU clock is rebuilt from its stamps).
   EXPECT_NEAR(io::read_json(dir / "align.json").at("time_offset").get<double>(), 0.0, 6.25e-4);
+}
+
+// A MetaBase export of a sensor lying still at 1 g for 2 s at 1600 Hz (logger stamps).
+std::string still_export(const char* unit, double z) {
+  std::string text = fmt::format(
+      "epoch (ms),time (01:00),elapsed (s),x-axis ({0}),y-axis ({0}),z-axis ({0})\n", unit);
+  for (int i = 0; i < 3200; ++i) {
+    const double epoch = std::round(1.7e12 + 1.465 * std::floor(i / 1600.0 / 1.465e-3));
+    text += fmt::format("{:.0f},12:00:00.000,{:.3f},0.000,0.000,{:.3f}\n", epoch,
+                        (epoch - 1.7e12) / 1000.0, z);
+  }
+  return text;
+}
+
+TEST(ImuCommands, ARecordWithoutADropStillGivesItsSamples) {
+  TempDir dir;
+  const std::string d = dir.path().string();
+  write_text(dir / "acc.csv", still_export("g", 1.0));
+  write_text(dir / "gyro.csv", still_export("deg/s", 0.0));
+  const auto r =
+      run_gdrag("imu --acc " + d + "/acc.csv --gyro " + d + "/gyro.csv --out " + d + "/imu");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("shows no event: |a| stays at 1.000 g"));
+  EXPECT_THAT(r.output, HasSubstr("samples.csv"));
+  const std::string samples = read_text(dir / "imu/samples.csv");
+  EXPECT_EQ(std::count(samples.begin(), samples.end(), '\n'), 3201);  // header and every sample
+  EXPECT_THAT(samples, HasSubstr("\n0,0,0,9.80665,0,0,0,0\n"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "imu/trajectory.csv"));
+  if (io::gnuplot_available()) EXPECT_TRUE(std::filesystem::exists(dir / "imu/samples.png"));
 }
 
 TEST(ImuCommands, SwappedFilesFailClearly) {

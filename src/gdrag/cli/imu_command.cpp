@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -5,7 +7,11 @@
 #include <fmt/format.h>
 
 #include "gdrag/cli/cli_support.hpp"
+#include "gdrag/core/error.hpp"
 #include "gdrag/imu/imu_pipeline.hpp"
+#include "gdrag/imu/samples_output.hpp"
+#include "gdrag/io/atomic_file.hpp"
+#include "gdrag/io/gnuplot.hpp"
 
 namespace gdrag::cli {
 namespace {
@@ -44,12 +50,35 @@ void add_imu_command(CLI::App& app) {
       ->add_option("--stamp-tolerance", options->run.clock.stamp_tolerance,
                    "How far time stamps may stray from the rebuilt clock, s")
       ->capture_default_str();
+  command
+      ->add_option("--fill-gaps", options->run.clock.fill_gaps,
+                   "Bridge gaps in the samples (dropped packets) up to this long by "
+                   "interpolation, s; the bridged samples are marked in samples.csv "
+                   "(default: refuse every gap)")
+      ->check(CLI::NonNegativeNumber);
   set_action(*command, [options] {
     Options& o = *options;
     if (!o.lever_arm.empty())
       o.run.strapdown.lever_arm = Vec3(o.lever_arm[0], o.lever_arm[1], o.lever_arm[2]);
-    const imu::ImuRun run = imu::process_imu_files(o.accelerometer, o.gyroscope, o.run);
-    imu::write_imu_run(o.out, run);
+    // The samples first: a record without a drop still gives them.
+    const imu::ImuRecord record = imu::read_imu_record(o.accelerometer, o.gyroscope, o.run.clock);
+    const std::filesystem::path out(o.out);
+    io::ensure_directory(out);
+    imu::write_samples(out / "samples.csv", record);
+    for (const std::string& warning : record.alignment.warnings)
+      fmt::print(stderr, "warning: {}\n", warning);
+    const bool plot = io::gnuplot_available();
+    std::optional<imu::ImuRun> found;
+    try {
+      found = imu::process_imu_record(record, o.accelerometer, o.gyroscope, o.run);
+    } catch (const UserError& e) {
+      if (plot) imu::plot_samples(out / "samples.png", record, nullptr);
+      fail("{}\n(the samples are in {}{}, for a look at what the record holds)", e.what(),
+           (out / "samples.csv").string(), plot ? " and samples.png" : "");
+    }
+    const imu::ImuRun& run = *found;
+    imu::write_imu_run(out, run);
+    if (plot) imu::plot_samples(out / "samples.png", run.record, &run.phases);
     const imu::StreamAlignment& streams = run.record.alignment;
     const io::Trajectory& trajectory = run.reconstruction.trajectory;
     fmt::print(
@@ -67,6 +96,10 @@ void add_imu_command(CLI::App& app) {
           "warning: {} accelerometer and {} gyroscope samples of the motion are at the "
           "sensor's range (clipped); the trajectory is unreliable there\n",
           d.clipped_accelerometer_samples, d.clipped_gyroscope_samples);
+    if (streams.accelerometer_gaps_bridged + streams.gyroscope_gaps_bridged > 0)
+      fmt::print("bridged {} accelerometer and {} gyroscope gaps ({} rows marked in samples.csv)\n",
+                 streams.accelerometer_gaps_bridged, streams.gyroscope_gaps_bridged,
+                 std::count(run.record.bridged.begin(), run.record.bridged.end(), true));
     fmt::print("impact speed {:.4f} m/s; {} samples to {:.4f} s written to {}/trajectory.csv\n",
                *trajectory.meta.v0, trajectory.samples.size(), trajectory.samples.back().time,
                o.out);

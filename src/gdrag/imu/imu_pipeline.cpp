@@ -1,5 +1,7 @@
 #include "gdrag/imu/imu_pipeline.hpp"
 
+#include <utility>
+
 #include "gdrag/imu/lever_arm.hpp"
 #include "gdrag/imu/signal.hpp"
 #include "gdrag/io/atomic_file.hpp"
@@ -12,11 +14,22 @@ constexpr double kStillAtStart = 0.1;  // s
 
 }  // namespace
 
+ImuRecord read_imu_record(const std::filesystem::path& accelerometer,
+                          const std::filesystem::path& gyroscope, const ClockOptions& options) {
+  return combine_streams(read_metawear(accelerometer, SensorKind::accelerometer),
+                         read_metawear(gyroscope, SensorKind::gyroscope), options);
+}
+
 ImuRun process_imu_files(const std::filesystem::path& accelerometer,
                          const std::filesystem::path& gyroscope, const ImuRunOptions& options) {
+  return process_imu_record(read_imu_record(accelerometer, gyroscope, options.clock), accelerometer,
+                            gyroscope, options);
+}
+
+ImuRun process_imu_record(ImuRecord record, const std::filesystem::path& accelerometer,
+                          const std::filesystem::path& gyroscope, const ImuRunOptions& options) {
   ImuRun run;
-  run.record = combine_streams(read_metawear(accelerometer, SensorKind::accelerometer),
-                               read_metawear(gyroscope, SensorKind::gyroscope), options.clock);
+  run.record = std::move(record);
   // Phases are found at the centre: an off-centre sensor on a spinning sphere reads a
   // centripetal part that would hide the free flight.
   run.phases =

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/imu/signal.hpp"
@@ -69,17 +72,33 @@ std::vector<double> rotation_events(const Stream& gyro, const std::vector<double
 
 }  // namespace
 
-ImuRecord combine_streams(const MetaWearRecord& accelerometer, const MetaWearRecord& gyroscope,
+ImuRecord combine_streams(MetaWearRecord accelerometer, MetaWearRecord gyroscope,
                           const ClockOptions& options) {
+  ImuRecord record;
+  StreamAlignment& alignment = record.alignment;
+  for (MetaWearRecord* stream : {&accelerometer, &gyroscope})
+    if (stream->bridged.size() != stream->values.size())
+      stream->bridged.assign(stream->values.size(), false);
+  if (options.fill_gaps > 0.0) {
+    alignment.accelerometer_gaps_bridged = bridge_gaps(accelerometer, options);
+    alignment.gyroscope_gaps_bridged = bridge_gaps(gyroscope, options);
+  }
   const SampleClock acc_clock = rebuild_clock(accelerometer, options);
   const SampleClock gyro_clock = rebuild_clock(gyroscope, options);
   const Stream acc = place(accelerometer, acc_clock, 0.0);
   Stream gyro = place(gyroscope, gyro_clock, gyro_clock.start_epoch - acc_clock.start_epoch);
 
-  ImuRecord record;
-  StreamAlignment& alignment = record.alignment;
   alignment.accelerometer_rate = acc_clock.rate;
   alignment.gyroscope_rate = gyro_clock.rate;
+  alignment.accelerometer_samples_per_stamp = acc_clock.samples_per_stamp;
+  alignment.gyroscope_samples_per_stamp = gyro_clock.samples_per_stamp;
+  for (const auto& [name, rate] :
+       {std::pair{"accelerometer", acc_clock.rate}, std::pair{"gyroscope", gyro_clock.rate}})
+    if (rate < kSlowestImpactRate)
+      alignment.warnings.push_back(fmt::format(
+          "the {} records at {:.1f} Hz, too slow for an impact: below {:.0f} Hz the launch push "
+          "(about 20 ms) gets fewer than 10 samples (the paper records at 1600 Hz)",
+          name, rate, kSlowestImpactRate));
   alignment.gyroscope_start_from_epochs = gyro.time.front();
   alignment.accelerometer_truncated_row_dropped = accelerometer.truncated_last_row_dropped;
   alignment.gyroscope_truncated_row_dropped = gyroscope.truncated_last_row_dropped;
@@ -118,6 +137,8 @@ ImuRecord combine_streams(const MetaWearRecord& accelerometer, const MetaWearRec
     alignment.refined_by_correlation = true;
   }
   alignment.gyroscope_start = gyro.time.front();
+  // Non-zero between a bridged gyroscope sample and its neighbours.
+  std::vector<double> gyro_bridged(gyroscope.bridged.begin(), gyroscope.bridged.end());
 
   for (std::size_t i = 0; i < acc.time.size(); ++i) {
     if (acc.time[i] < gyro.time.front() || acc.time[i] > gyro.time.back()) {
@@ -127,6 +148,8 @@ ImuRecord combine_streams(const MetaWearRecord& accelerometer, const MetaWearRec
     record.time.push_back(acc.time[i]);
     record.specific_force.push_back(acc.values[i]);
     record.angular_velocity.push_back(interpolate(gyro.time, gyro.values, acc.time[i]));
+    record.bridged.push_back(accelerometer.bridged[i] ||
+                             interpolate(gyro.time, gyro_bridged, acc.time[i]) > 0.0);
   }
   return record;
 }
@@ -140,7 +163,12 @@ io::Json to_json(const StreamAlignment& a) {
                   {"correlation", a.correlation},
                   {"accelerometer_rows_outside_gyroscope", a.accelerometer_rows_outside_gyroscope},
                   {"accelerometer_truncated_row_dropped", a.accelerometer_truncated_row_dropped},
-                  {"gyroscope_truncated_row_dropped", a.gyroscope_truncated_row_dropped}};
+                  {"gyroscope_truncated_row_dropped", a.gyroscope_truncated_row_dropped},
+                  {"accelerometer_samples_per_stamp", a.accelerometer_samples_per_stamp},
+                  {"gyroscope_samples_per_stamp", a.gyroscope_samples_per_stamp},
+                  {"accelerometer_gaps_bridged", a.accelerometer_gaps_bridged},
+                  {"gyroscope_gaps_bridged", a.gyroscope_gaps_bridged},
+                  {"warnings", a.warnings}};
 }
 
 }  // namespace gdrag::imu

@@ -205,6 +205,7 @@ MetaWearRecord read_metawear(const std::filesystem::path& file, SensorKind kind)
   const double limit = range_of(kind) * kRangeSlack;
   record.values.resize(table.rows());
   record.lines.resize(table.rows());
+  record.bridged.assign(table.rows(), false);
   for (std::size_t r = 0; r < table.rows(); ++r) {
     const Vec3 value(x[r], y[r], z[r]);
     if (value.cwiseAbs().maxCoeff() > limit)

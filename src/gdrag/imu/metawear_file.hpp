@@ -33,6 +33,7 @@ struct MetaWearRecord {
   std::vector<double> epoch_ms;    // the time stamps as written (coarse, see sample_clock.hpp)
   std::vector<Vec3> values;        // SI: m/s² or rad/s, sensor frame
   std::vector<std::size_t> lines;  // the file line of each sample, for messages
+  std::vector<bool> bridged;       // put back by interpolation across a gap (bridge_gaps)
   bool truncated_last_row_dropped = false;
 };
 
