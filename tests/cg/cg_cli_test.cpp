@@ -1,4 +1,7 @@
 // End-to-end: `gdrag cg` and `gdrag cavity` as a user runs them.
+#include <algorithm>
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,6 +14,7 @@
 
 using namespace gdrag;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 
@@ -57,21 +61,48 @@ TEST(CgCommand, WritesFieldsForASeries) {
 
 TEST(CgCommand, CartesianHeaderStartsWithXyz) {
   const auto header =
-      cg::field_csv_header(cg::Grid::cartesian(Vec3::Zero(), Vec3::Zero(), 1.0), false);
+      cg::field_csv_header(cg::Grid::cartesian(Vec3::Zero(), Vec3::Zero(), 1.0), true, false);
   EXPECT_THAT(std::vector<std::string>(header.begin(), header.begin() + 8),
               ::testing::ElementsAre("x", "y", "z", "volume_fraction", "density", "velocity_x",
                                      "velocity_y", "velocity_z"));
   EXPECT_EQ(header.size(), 14u);  // no contact stress columns without contacts
 }
 
+TEST(CgCommand, WithoutMassesTheFieldsThatNeedNoneAreWritten) {
+  test::TempDir dir;
+  // Two grains moving at different speeds: the volume-weighted velocity between them.
+  test::write_text(dir / "p.csv",
+                   "x,y,z,radius,vx,vy,vz\n0,0,0,0.001,1,0,0\n0.0015,0,0,0.001,3,0,0\n");
+  const std::string d = dir.path().string();
+  const auto r =
+      test::run_gdrag(fmt::format("cg {0}/p.csv --width 0.001 --spacing 0.00075 --out {0}/out", d));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("has no mass column: volume fraction, velocity"));
+  EXPECT_THAT(r.output, HasSubstr("grain volume on the grid"));
+  const io::CsvTable table = io::CsvTable::read(dir.path() / "out" / "p.csv");
+  EXPECT_THAT(table.header(), ::testing::ElementsAre("x", "y", "z", "volume_fraction", "velocity_x",
+                                                     "velocity_y", "velocity_z"));
+  // The same fields as with a density: φ and the velocity do not depend on it.
+  const auto with_density = test::run_gdrag(
+      fmt::format("cg {0}/p.csv --density 50 --width 0.001 --spacing 0.00075 --out {0}/dense", d));
+  ASSERT_EQ(with_density.exit_code, 0) << with_density.output;
+  const io::CsvTable dense = io::CsvTable::read(dir.path() / "dense" / "p.csv");
+  ASSERT_EQ(dense.rows(), table.rows());
+  for (const char* column : {"volume_fraction", "velocity_x"}) {
+    const std::vector<double> a = table.numbers(column), b = dense.numbers(column);
+    for (std::size_t k = 0; k < a.size(); ++k)
+      ASSERT_NEAR(a[k], b[k], 1e-12 * (1 + std::abs(b[k])));
+  }
+  const std::vector<double> vx = table.numbers("velocity_x");
+  EXPECT_GT(*std::max_element(vx.begin(), vx.end()), 2.0);  // both grains reach some nodes
+  EXPECT_THAT(test::read_text(dir.path() / "out" / "p.vti"), Not(HasSubstr("kinetic_stress")));
+}
+
 TEST(CgCommand, BadInputIsReportedClearly) {
   test::TempDir dir;
   test::write_text(dir / "p.csv", "x,y,z,radius\n0,0,0,0.001\n0.002,0,0,0.001\n");
   const std::string d = dir.path().string();
-  auto r = test::run_gdrag(fmt::format("cg {0}/p.csv --out {0}/out", d));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.output, HasSubstr("no mass column"));
-  r = test::run_gdrag(fmt::format("cg {0}/p.csv --density 50 --width -1 --out {0}/out", d));
+  auto r = test::run_gdrag(fmt::format("cg {0}/p.csv --density 50 --width -1 --out {0}/out", d));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("width must be positive"));
   r = test::run_gdrag(fmt::format("cg {0}/p.csv --density 50 --grid 2d --out {0}/out", d));

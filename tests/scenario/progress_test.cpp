@@ -57,5 +57,14 @@ TEST(Progress, WithoutAStatusTheLineIsThePlainOne) {
   std::fclose(file);
 }
 
+TEST(Progress, DurationsRoundToWholeSecondsBeforeSplittingIntoMinutes) {
+  EXPECT_EQ(duration_text(119.7), "2 min 00 s");  // not "1 min 60 s"
+  EXPECT_EQ(duration_text(59.6), "1 min 00 s");
+  EXPECT_EQ(duration_text(125.2), "2 min 05 s");
+  EXPECT_EQ(duration_text(42.0), "42 s");
+  EXPECT_EQ(duration_text(5400.0), "1.5 h");
+  EXPECT_EQ(duration_text(INFINITY), "?");
+}
+
 }  // namespace
 }  // namespace gdrag::scenario

@@ -29,7 +29,8 @@ std::vector<double> packed(const std::vector<Vec3>& vectors) {
 
 }  // namespace
 
-std::vector<std::string> field_csv_header(const Grid& grid, bool has_contact_stress) {
+std::vector<std::string> field_csv_header(const Grid& grid, bool has_mass,
+                                          bool has_contact_stress) {
   const auto names = grid.component_names();
   std::vector<std::string> header;
   if (grid.geometry == Geometry::axisymmetric) {
@@ -38,10 +39,11 @@ std::vector<std::string> field_csv_header(const Grid& grid, bool has_contact_str
     header = {"x", "y", "z"};
   }
   header.push_back("volume_fraction");
-  header.push_back("density");
+  if (has_mass) header.push_back("density");
   for (const auto& c : names) header.push_back("velocity_" + c);
-  for (const auto& [a, b] : kSymmetricPairs)
-    header.push_back("kinetic_stress_" + names[a] + names[b]);
+  if (has_mass)
+    for (const auto& [a, b] : kSymmetricPairs)
+      header.push_back("kinetic_stress_" + names[a] + names[b]);
   if (has_contact_stress)
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) header.push_back("contact_stress_" + names[a] + names[b]);
@@ -50,7 +52,8 @@ std::vector<std::string> field_csv_header(const Grid& grid, bool has_contact_str
 
 void write_fields_csv(const std::filesystem::path& csv, const Fields& fields) {
   const Grid& grid = fields.grid;
-  const std::vector<std::string> header = field_csv_header(grid, fields.has_contact_stress);
+  const std::vector<std::string> header =
+      field_csv_header(grid, fields.has_mass, fields.has_contact_stress);
   io::write_file_atomically(csv, [&](std::ostream& out) {
     io::CsvWriter writer(out, header);
     std::vector<double> row;
@@ -63,9 +66,10 @@ void write_fields_csv(const std::filesystem::path& csv, const Fields& fields) {
         row.insert(row.end(), {x.x(), x.y(), x.z()});
       }
       row.push_back(fields.volume_fraction[node]);
-      row.push_back(fields.density[node]);
+      if (fields.has_mass) row.push_back(fields.density[node]);
       row.insert(row.end(), fields.velocity[node].data(), fields.velocity[node].data() + 3);
-      for (const auto& [a, b] : kSymmetricPairs) row.push_back(fields.kinetic_stress[node](a, b));
+      if (fields.has_mass)
+        for (const auto& [a, b] : kSymmetricPairs) row.push_back(fields.kinetic_stress[node](a, b));
       if (fields.has_contact_stress)
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) row.push_back(fields.contact_stress[node](a, b));
@@ -85,9 +89,9 @@ void write_fields_vti(const std::filesystem::path& vti, const Fields& fields) {
   const std::string time_array =
       data.add("TimeValue", std::span(&fields.time, 1), 1, R"(NumberOfTuples="1")");
   std::string arrays = data.add("volume_fraction", fields.volume_fraction) + "\n";
-  arrays += data.add("density", fields.density) + "\n";
+  if (fields.has_mass) arrays += data.add("density", fields.density) + "\n";
   arrays += data.add("velocity", velocity, 3) + "\n";
-  arrays += data.add("kinetic_stress", kinetic, 9) + "\n";
+  if (fields.has_mass) arrays += data.add("kinetic_stress", kinetic, 9) + "\n";
   if (fields.has_contact_stress) arrays += data.add("contact_stress", contact, 9) + "\n";
   io::write_file_atomically(
       vti,
@@ -99,9 +103,8 @@ void write_fields_vti(const std::filesystem::path& vti, const Fields& fields) {
             grid.spacing);
         out << "    <FieldData>\n" << time_array << "\n    </FieldData>\n";
         out << fmt::format("    <Piece Extent=\"{}\">\n", extent);
-        out << R"(      <PointData Scalars="volume_fraction" Vectors="velocity" )"
-               R"(Tensors="kinetic_stress">)"
-            << "\n"
+        out << R"(      <PointData Scalars="volume_fraction" Vectors="velocity")"
+            << (fields.has_mass ? R"( Tensors="kinetic_stress">)" : ">") << "\n"
             << arrays << "      </PointData>\n      <CellData>\n      </CellData>\n";
         out << "    </Piece>\n  </ImageData>\n";
         data.write(out);

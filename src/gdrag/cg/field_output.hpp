@@ -15,7 +15,9 @@
 
 namespace gdrag::cg {
 
-std::vector<std::string> field_csv_header(const Grid& grid, bool has_contact_stress);
+// The columns of write_fields_csv: coordinates, volume_fraction, density (with masses),
+// velocity, kinetic stress (with masses), contact stress (with contacts).
+std::vector<std::string> field_csv_header(const Grid& grid, bool has_mass, bool has_contact_stress);
 void write_fields_csv(const std::filesystem::path& csv, const Fields& fields);
 void write_fields_vti(const std::filesystem::path& vti, const Fields& fields);
 

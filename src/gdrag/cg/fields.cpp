@@ -115,6 +115,7 @@ class FieldBuilder {
     fields.grid = grid_;
     fields.time = snapshot.time;
     fields.has_contact_stress = with_contacts(snapshot, options);
+    fields.has_mass = snapshot.has_masses;
     const std::size_t n = grid_.size();
     fields.volume_fraction.resize(n);
     fields.density.resize(n);

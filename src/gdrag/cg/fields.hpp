@@ -25,6 +25,9 @@ struct Fields {
   Grid grid;
   double time = 0.0;
   std::vector<double> volume_fraction;
+  // Density and kinetic stress need the grains' masses; without them (has_mass false) they are
+  // not written, and the velocity is the volume-weighted mean.
+  bool has_mass = true;
   std::vector<double> density;
   std::vector<Vec3> velocity;  // zero where no mass is
   std::vector<Mat3> kinetic_stress;

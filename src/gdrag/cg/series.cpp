@@ -78,7 +78,7 @@ FieldSeriesResult coarse_grain_series(const std::vector<std::filesystem::path>& 
     if (options.write_csv) write_fields_csv(out_dir / (stem + ".csv"), fields);
     frames.emplace_back(snapshot.time, stem + ".vti");
     result.frames.push_back({inputs[n], snapshot.time, snapshot.positions.size(),
-                             snapshot.contacts.size(),
+                             snapshot.contacts.size(), snapshot.has_masses,
                              total_mass(snapshot, options.include_projectile),
                              integrate(result.grid, fields.density), seconds});
   }

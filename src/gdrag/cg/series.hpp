@@ -32,6 +32,9 @@ struct FieldSeriesFrame {
   std::filesystem::path input;
   double time = 0.0;
   std::size_t particles = 0, contacts = 0;
+  // Without masses (a particle CSV without a mass column and no density) these two are the
+  // grains' volume and ∫φ over the grid.
+  bool has_mass = true;
   double particle_mass = 0.0;  // of the particles that enter the fields
   double field_mass = 0.0;     // ∫ρ over the grid
   double seconds = 0.0;        // coarse-graining wall time

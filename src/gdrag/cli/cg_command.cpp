@@ -64,12 +64,19 @@ void add_cg_command(CLI::App& app) {
         "kernel: Gaussian, w = {:.4g} m (standard deviation), cut at 3w; grid: {}, "
         "spacing {:.4g} m, {} x {} x {} nodes\n",
         result.width, *grid, result.spacing, counts[0], counts[1], counts[2]);
-    for (const auto& frame : result.frames)
+    for (const auto& frame : result.frames) {
+      if (!frame.has_mass)
+        fmt::print(
+            "note: {} has no mass column: volume fraction, velocity (volume-weighted) and contact "
+            "stress only; --density gives the density and the kinetic stress too\n",
+            frame.input.filename().string());
       fmt::print(
-          "{}: t = {:.6g} s, {} particles, {} contacts, mass on the grid {:.6g} of {:.6g} "
-          "kg, {:.2f} s\n",
+          "{}: t = {:.6g} s, {} particles, {} contacts, {} on the grid {:.6g} of {:.6g} {}, "
+          "{:.2f} s\n",
           frame.input.filename().string(), frame.time, frame.particles, frame.contacts,
-          frame.field_mass, frame.particle_mass, frame.seconds);
+          frame.has_mass ? "mass" : "grain volume", frame.field_mass, frame.particle_mass,
+          frame.has_mass ? "kg" : "m³", frame.seconds);
+    }
     fmt::print("wrote {} frame(s) to {}\n", result.frames.size(), out->string());
   });
 }

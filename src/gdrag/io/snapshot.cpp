@@ -198,12 +198,11 @@ Snapshot read_particle_csv(const std::filesystem::path& file,
   if (table.has_column("mass")) {
     s.masses = table.numbers("mass");
   } else {
-    if (!default_density)
-      fail("'{}' has no mass column: give the grains' density (e.g. --density 50)", file.string());
-    if (!(*default_density > 0.0) || !std::isfinite(*default_density))
+    if (default_density && (!(*default_density > 0.0) || !std::isfinite(*default_density)))
       fail("the grain density must be positive, got {}", *default_density);
+    s.has_masses = default_density.has_value();
     for (const double r : s.radii)
-      s.masses.push_back(*default_density * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+      s.masses.push_back(default_density.value_or(1.0) * 4.0 / 3.0 * std::numbers::pi * r * r * r);
   }
   const auto integers = [&](const char* column, std::int64_t first, bool step) {
     std::vector<std::int64_t> out(table.rows());

@@ -32,6 +32,9 @@ struct Snapshot {
   std::vector<Vec3> positions, velocities, angular_velocities;
   std::vector<double> radii, masses;
   std::vector<ParticleKind> kinds;
+  // False for a particle CSV read without masses: `masses` then holds the volumes (a unit
+  // density), so that mass-weighted means are the volume-weighted ones of equally dense grains.
+  bool has_masses = true;
   bool has_contacts = false;
   std::vector<SnapshotContact> contacts;
 };
@@ -44,8 +47,9 @@ std::filesystem::path contacts_path(const std::filesystem::path& vtp);
 void write_snapshot(const std::filesystem::path& vtp, const Snapshot& snapshot);
 
 // Reads a .vtp written by write_snapshot (with its _contacts.vtp when present) or a particle
-// CSV. A CSV without a mass column needs `default_density` (kg/m³), which then gives every
-// particle the mass of a solid sphere. A UserError names the file and what is wrong.
+// CSV. A CSV without a mass column takes `default_density` (kg/m³) to give every particle the
+// mass of a solid sphere; without one its snapshot has no masses (has_masses). A UserError names
+// the file and what is wrong.
 Snapshot read_snapshot(const std::filesystem::path& file,
                        std::optional<double> default_density = {});
 

@@ -15,15 +15,16 @@ constexpr double kTerminalPeriod = 0.25;
 constexpr double kLinePeriod = 10.0;
 constexpr int kBarWidth = 24;
 
+}  // namespace
+
 std::string duration_text(double seconds) {
   if (!std::isfinite(seconds)) return "?";
-  if (seconds < 60) return fmt::format("{:.0f} s", seconds);
-  if (seconds < 3600)
-    return fmt::format("{:.0f} min {:02.0f} s", std::floor(seconds / 60), std::fmod(seconds, 60));
-  return fmt::format("{:.1f} h", seconds / 3600);
+  if (seconds >= 3600) return fmt::format("{:.1f} h", seconds / 3600);
+  // Whole seconds first, so that 119.7 s reads 2 min 00 s, not 1 min 60 s.
+  const long long whole = std::llround(std::max(seconds, 0.0));
+  if (whole < 60) return fmt::format("{} s", whole);
+  return fmt::format("{} min {:02} s", whole / 60, whole % 60);
 }
-
-}  // namespace
 
 Progress::Mode Progress::detect() {
   return isatty(fileno(stderr)) ? Mode::terminal : Mode::lines;

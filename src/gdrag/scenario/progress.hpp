@@ -18,6 +18,9 @@ struct StageStatus {
   std::optional<double> expected_end;
 };
 
+// "45 s", "2 min 05 s", "1.3 h"; "?" for a duration not known.
+std::string duration_text(double seconds);
+
 class Progress {
  public:
   enum class Mode { off, terminal, lines };
