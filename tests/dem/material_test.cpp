@@ -57,7 +57,7 @@ TEST(SimulationSpec, RejectsBadInputWithClearMessages) {
       {base + material + test::particle_toml(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0, "m"),
        "particles[0].radius"},
       {base + material + one + one, "particles 0 and 1 overlap"},
-      {base + material + one + test::floor_toml("m"), "particle 0 overlaps wall 0"},
+      {base + material + one + test::floor_toml("m"), "particle 0 and wall 0 overlap at the start"},
       {test::simulation_toml(1e-3, 1.0) + material + one, "stability limit"},
       {base + material + test::particle_toml(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 1e-3, "x"),
        "no material named 'x'"},

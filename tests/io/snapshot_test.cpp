@@ -152,9 +152,12 @@ TEST(Snapshot, ParticleCsvWithAndWithoutMass) {
   test::TempDir dir;
   test::write_text(dir / "p.csv",
                    "x,y,z,radius,vx,vy,vz\n0,0,0,0.001,1,2,3\n0.01,0,0,0.002,0,0,0\n");
-  EXPECT_THAT([&] { io::read_snapshot(dir / "p.csv"); },
-              ::testing::ThrowsMessage<UserError>(HasSubstr("no mass column")));
+  // Without a density the snapshot has no masses: the volumes stand in (a unit density).
+  const io::Snapshot bare = io::read_snapshot(dir / "p.csv");
+  EXPECT_FALSE(bare.has_masses);
+  EXPECT_DOUBLE_EQ(bare.masses[1], 4.0 / 3.0 * std::numbers::pi * 8e-9);
   const io::Snapshot s = io::read_snapshot(dir / "p.csv", 1000.0);
+  EXPECT_TRUE(s.has_masses);
   ASSERT_EQ(s.positions.size(), 2u);
   EXPECT_DOUBLE_EQ(s.masses[1], 1000.0 * 4.0 / 3.0 * std::numbers::pi * 8e-9);
   EXPECT_EQ(s.velocities[0], Vec3(1, 2, 3));

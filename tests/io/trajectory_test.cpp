@@ -42,3 +42,25 @@ TEST(Trajectory, PartialGroupAndNonIncreasingTimeAreErrors) {
   test::write_text(dir / "b.csv", "time,x,y,z\n0,0,0,0\n0,0,0,1\n");
   EXPECT_THROW((void)io::read_trajectory(dir / "b.csv"), UserError);
 }
+
+TEST(Trajectory, MotionAlongZAloneReadsWithXAndYZero) {
+  test::TempDir dir;
+  // As LIGGGHTS' `fix print` gives it once its step is turned into time: time,z,vz,fz.
+  test::write_text(dir / "a.csv", "time,z,vz,fz\n0,0.1,-1.5,0\n1e-4,0.09985,-1.49,0.02\n");
+  const io::Trajectory t = io::read_trajectory(dir / "a.csv");
+  ASSERT_EQ(t.samples.size(), 2u);
+  EXPECT_EQ(t.samples[1].position, Vec3(0, 0, 0.09985));
+  EXPECT_TRUE(t.fields.velocity);
+  EXPECT_EQ(t.samples[1].velocity, Vec3(0, 0, -1.49));
+  EXPECT_TRUE(t.fields.force);
+  EXPECT_EQ(t.samples[1].force.z(), 0.02);
+  EXPECT_FALSE(t.fields.acceleration);
+  // Two of three is neither: x with z but no y is still an error, and says what would do.
+  test::write_text(dir / "b.csv", "time,x,z\n0,0,0.1\n");
+  try {
+    (void)io::read_trajectory(dir / "b.csv");
+    ADD_FAILURE() << "x,z without y was read";
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("the columns x,y,z go together (or z alone)"));
+  }
+}

@@ -37,7 +37,7 @@ TEST(Deposition, PlacesTheCountWithoutOverlapsInsideTheContainer) {
   }
   dem::Wall side{dem::Wall::Kind::cylinder, Vec3::Zero(), Vec3::UnitZ(), spec.container_radius, 0};
   dem::Wall floor{dem::Wall::Kind::plane, Vec3::Zero(), Vec3::UnitZ(), 0.0, 0};
-  EXPECT_NO_THROW(check_no_initial_overlaps(as_store(grains), {side, floor}));
+  EXPECT_EQ(check_initial_overlaps(as_store(grains), {side, floor}).fraction, 0.0);
 }
 
 TEST(Deposition, IsDeterministicForASeedAndDiffersBetweenSeeds) {

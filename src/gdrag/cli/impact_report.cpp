@@ -54,9 +54,17 @@ void run_impact_and_report(const io::ConfigDocument& document,
   const scenario::BedMetrics& bed = r.bed;
   fmt::print("gdrag run: {} grains, dt = {:.4g} s, {} threads\n", bed.grains, s["dt"].get<double>(),
              r.threads);
-  for (const scenario::StageReport& stage : r.stages)
+  for (const scenario::StageReport& stage : r.stages) {
     fmt::print("  {:<7} {:.4g} s simulated in {:.1f} s: {}\n", stage.stage, stage.simulated_time,
                stage.wall_time, stage.ended_by);
+    if (stage.details.contains("largest_initial_overlap")) {
+      const io::Json& overlap = stage.details["largest_initial_overlap"];
+      if (overlap["between"].is_string())
+        fmt::print("          the packing's deepest overlap at the start: {:.3g} % of a radius ({})\n",
+                   100.0 * overlap["fraction_of_radius"].get<double>(),
+                   overlap["between"].get<std::string>());
+    }
+  }
   fmt::print(
       "  bed at launch: surface z = {:.4f} m, packing fraction {:.3f}, bulk density {:.1f} "
       "kg/m³, {} contacts\n",

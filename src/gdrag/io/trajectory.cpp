@@ -20,16 +20,23 @@ std::optional<double>* meta_field(TrajectoryMeta& meta, std::size_t i) {
   return fields[i];
 }
 
-// Reads a group of columns that must be present together; returns false when none are.
+// Reads a group of columns that must be present together; returns false when none are. A vector
+// along z alone (`along_z`: LIGGGHTS' `fix print`, a one-axis camera track) may give only its
+// last column, the others then being zero.
 bool read_group(const CsvTable& table, const std::vector<std::string>& names,
-                std::vector<std::vector<double>>& out) {
+                std::vector<std::vector<double>>& out, bool along_z = false) {
   std::size_t present = 0;
   for (const auto& name : names) present += table.has_column(name) ? 1 : 0;
   if (present == 0) return false;
-  if (present != names.size())
-    fail("{}: the columns {} go together; some are missing", table.source().string(),
-         fmt::join(names, ","));
   out.clear();
+  if (along_z && present == 1 && table.has_column(names.back())) {
+    const std::vector<double> zero(table.rows(), 0.0);
+    out = {zero, zero, table.numbers(names.back())};
+    return true;
+  }
+  if (present != names.size())
+    fail("{}: the columns {} go together{}; some are missing", table.source().string(),
+         fmt::join(names, ","), along_z ? fmt::format(" (or {} alone)", names.back()) : "");
   for (const auto& name : names) out.push_back(table.numbers(name));
   return true;
 }
@@ -75,11 +82,11 @@ Trajectory read_trajectory(const std::filesystem::path& csv) {
   Trajectory trajectory;
   const std::vector<double> time = table.numbers("time");
   std::vector<std::vector<double>> pos, vel, acc, force, omega, quat;
-  if (!read_group(table, {"x", "y", "z"}, pos))
-    fail("{}: missing the position columns x,y,z", csv.string());
-  trajectory.fields.velocity = read_group(table, {"vx", "vy", "vz"}, vel);
-  trajectory.fields.acceleration = read_group(table, {"ax", "ay", "az"}, acc);
-  trajectory.fields.force = read_group(table, {"fx", "fy", "fz"}, force);
+  if (!read_group(table, {"x", "y", "z"}, pos, true))
+    fail("{}: missing the position columns x,y,z (or z alone)", csv.string());
+  trajectory.fields.velocity = read_group(table, {"vx", "vy", "vz"}, vel, true);
+  trajectory.fields.acceleration = read_group(table, {"ax", "ay", "az"}, acc, true);
+  trajectory.fields.force = read_group(table, {"fx", "fy", "fz"}, force, true);
   trajectory.fields.angular_velocity = read_group(table, {"wx", "wy", "wz"}, omega);
   trajectory.fields.orientation = read_group(table, {"qw", "qx", "qy", "qz"}, quat);
   trajectory.samples.resize(table.rows());

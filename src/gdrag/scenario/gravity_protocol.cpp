@@ -126,7 +126,7 @@ io::Json stage_json(const StageReport& r) {
   return j;
 }
 
-dem::Engine build_bed(const ImpactSpec& spec) {
+dem::Engine build_bed(const ImpactSpec& spec, InitialOverlap* deepest) {
   dem::ParticleStore grains = spec.simulation.particles;
   if (spec.bed.source == BedSpec::Source::deposition) {
     const double density = spec.simulation.materials.material(spec.bed.material).density;
@@ -137,7 +137,9 @@ dem::Engine build_bed(const ImpactSpec& spec) {
   } else if (spec.bed.source == BedSpec::Source::checkpoint) {
     fail("build_bed: a bed from a checkpoint is loaded, not built");
   }
-  check_no_initial_overlaps(grains, spec.simulation.walls);
+  const double tolerated = spec.bed.source == BedSpec::Source::file ? kSettledOverlap : 0.0;
+  const InitialOverlap overlap = check_initial_overlaps(grains, spec.simulation.walls, tolerated);
+  if (deepest != nullptr) *deepest = overlap;
   dem::EngineSettings settings = spec.simulation.engine;
   settings.gravity = -spec.bed.preparation_gravity * Vec3::UnitZ();
   return dem::Engine(std::move(grains), spec.simulation.walls, spec.simulation.materials, settings);

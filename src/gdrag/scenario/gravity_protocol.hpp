@@ -33,8 +33,9 @@ struct StageReport {
 io::Json stage_json(const StageReport& report);
 
 // The engine of a freshly built bed (deposited or read from a file), under the preparation
-// gravity. The deposition uses the spec's seed.
-dem::Engine build_bed(const ImpactSpec& spec);
+// gravity. The deposition uses the spec's seed. A packing file may overlap by up to
+// kSettledOverlap; `deepest`, if given, receives its deepest overlap.
+dem::Engine build_bed(const ImpactSpec& spec, InitialOverlap* deepest = nullptr);
 
 // Runs under the preparation gravity until settled (BedSpec) or its time limit.
 StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progress);

@@ -119,13 +119,18 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
   const double preparation_dt = spec.preparation_dt.value_or(impact_dt);
   if (!bed) {
     if (!spec.region) fail("the bed has no region to measure");
-    bed.emplace(build_bed(spec));
+    InitialOverlap overlap;
+    bed.emplace(build_bed(spec, &overlap));
     bed->region = *spec.region;
     bed->floor_z = spec.floor_z;
     bed->origin_config_hash = spec.simulation.config_hash;
     bed->seed = spec.simulation.seed;
     bed->engine.set_time_step(preparation_dt);
     stages.push_back(settle_bed(bed->engine, spec.bed, progress));
+    if (spec.bed.source == BedSpec::Source::file)
+      stages.back().details["largest_initial_overlap"] = {
+          {"fraction_of_radius", overlap.fraction},
+          {"between", overlap.between.empty() ? io::Json() : io::Json(overlap.between)}};
     bed->engine.set_time_step(impact_dt);
     bed->history.push_back(stage_json(stages.back()));
     if (!out_dir.empty()) {

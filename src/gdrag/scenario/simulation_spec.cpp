@@ -158,14 +158,27 @@ double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time
   return dt;
 }
 
-void check_no_initial_overlaps(const dem::ParticleStore& particles,
-                               const std::vector<dem::Wall>& walls) {
+InitialOverlap check_initial_overlaps(const dem::ParticleStore& particles,
+                                      const std::vector<dem::Wall>& walls, double tolerated) {
+  InitialOverlap deepest;
+  const auto record = [&](double depth, double radius, const std::string& between) {
+    const double fraction = depth / radius;
+    if (fraction > tolerated) {
+      if (tolerated == 0.0) fail("{} overlap at the start", between);
+      fail("{} overlap at the start by {:.3g} % of the smaller radius; a packing may overlap by up "
+           "to {:.3g} % (the small overlaps of a settled bed)",
+           between, 100.0 * fraction, 100.0 * tolerated);
+    }
+    if (fraction > deepest.fraction) deepest = {fraction, between};
+  };
   const std::size_t n = particles.size();
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t w = 0; w < walls.size(); ++w) {
       Vec3 normal;
-      if (walls[w].gap(particles.position[k], normal) < particles.radius[k])
-        fail("particle {} overlaps wall {} at the start", particles.id[k], w);
+      const double gap = walls[w].gap(particles.position[k], normal);
+      if (gap < particles.radius[k])
+        record(particles.radius[k] - gap, particles.radius[k],
+               fmt::format("particle {} and wall {}", particles.id[k], w));
     }
   // Hash grid of cell = largest diameter: each pair is checked in one of the 27 neighbour cells.
   double largest = 0;
@@ -189,12 +202,16 @@ void check_no_initial_overlaps(const dem::ParticleStore& particles,
           if (it == grid.end()) continue;
           for (std::size_t j : it->second) {
             const double reach = particles.radius[k] + particles.radius[j];
-            if ((particles.position[k] - particles.position[j]).squaredNorm() < reach * reach)
-              fail("particles {} and {} overlap at the start", particles.id[j], particles.id[k]);
+            const double distance2 = (particles.position[k] - particles.position[j]).squaredNorm();
+            if (distance2 < reach * reach)
+              record(reach - std::sqrt(distance2),
+                     std::min(particles.radius[k], particles.radius[j]),
+                     fmt::format("particles {} and {}", particles.id[j], particles.id[k]));
           }
         }
     grid[key(c[0], c[1], c[2])].push_back(k);
   }
+  return deepest;
 }
 
 std::uint64_t fnv1a64(std::string_view bytes) {
@@ -293,7 +310,7 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
     if (t->boolean_or("fixed", false)) spec.particles.fix(spec.particles.size() - 1);
     ++id;
   }
-  check_no_initial_overlaps(spec.particles, spec.walls);
+  check_initial_overlaps(spec.particles, spec.walls);
   // A packing from a file is settled: its grains touch each other and the walls by design.
   if (const io::ConfigTable* bed = root.optional_table("bed")) {
     const dem::MaterialId mat = material_named(*bed, "material", materials);

@@ -60,9 +60,22 @@ double smallest_rayleigh_time(const dem::ParticleStore& particles,
 double resolve_time_step(const io::ConfigTable& simulation, double rayleigh_time,
                          const std::string& key = "dt");
 
-// Refuses particles that overlap each other or a wall, naming the first such pair.
-void check_no_initial_overlaps(const dem::ParticleStore& particles,
-                               const std::vector<dem::Wall>& walls);
+// The deepest overlap at the start: its depth as a fraction of the smaller radius of the pair
+// (a particle's own against a wall), and the pair ("particles 3 and 7", "particle 2 and wall 0").
+struct InitialOverlap {
+  double fraction = 0.0;
+  std::string between;
+};
+
+// A packing settled by another code carries the overlaps of grains under load (up to 0.55 % of
+// a radius against the floor in the shared 50k LIGGGHTS bed); a packing file may overlap this
+// much. More is a placement error, not a settled bed. Assumed.
+inline constexpr double kSettledOverlap = 0.05;
+
+// Refuses particles that overlap each other or a wall by more than `tolerated` (a fraction of
+// the smaller radius; 0: any overlap), naming the first such pair; returns the deepest overlap.
+InitialOverlap check_initial_overlaps(const dem::ParticleStore& particles,
+                                      const std::vector<dem::Wall>& walls, double tolerated = 0.0);
 
 // FNV-1a, 64 bits: a checksum for configs and checkpoints (not a cryptographic hash).
 std::uint64_t fnv1a64(std::string_view bytes);
