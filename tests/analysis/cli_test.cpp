@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "gdrag/analysis/synthetic.hpp"
+#include "gdrag/io/csv.hpp"
 #include "gdrag/io/json_file.hpp"
+#include "gdrag/io/trajectory.hpp"
 #include "support/test_support.hpp"
 
 namespace gdrag::analysis {
@@ -117,6 +119,42 @@ TEST(PredictCommand, GravityNeedsKappaAndThenStops) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("stops at depth"));
   EXPECT_THAT(result.output, HasSubstr("C_gd = 3.4"));  // 2.1/1 + 1.3
+}
+
+// The synthetic impact with only its z columns (time,z,vz,az), as a one-axis track gives it.
+void keep_z_columns(const std::filesystem::path& csv) {
+  const io::CsvTable table = io::CsvTable::read(csv);
+  std::string text = "time,z,vz,az\n";
+  const auto t = table.numbers("time"), z = table.numbers("z"), vz = table.numbers("vz"),
+             az = table.numbers("az");
+  for (std::size_t i = 0; i < t.size(); ++i)
+    text += fmt::format("{},{},{},{}\n", t[i], z[i], vz[i], az[i]);
+  test::write_text(csv, text);
+}
+
+TEST(FitCommand, ATrajectoryAlongZAloneFitsAndSummarizesAsTheFullOne) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "full");
+  std::filesystem::create_directories(dir / "z");
+  const auto full = write_impact(dir);
+  std::filesystem::copy_file(full, dir / "full/trajectory.csv");
+  std::filesystem::copy_file(io::sidecar_path(full), dir / "full/trajectory.json");
+  std::filesystem::copy_file(full, dir / "z/trajectory.csv");
+  std::filesystem::copy_file(io::sidecar_path(full), dir / "z/trajectory.json");
+  keep_z_columns(dir / "z/trajectory.csv");  // the synthetic motion is along z: x = y = 0
+  for (const char* run : {"full", "z"}) {
+    const auto r = test::run_gdrag(
+        fmt::format("fit {0}/trajectory.csv --out {0}/FIT.json", (dir / run).string()));
+    ASSERT_EQ(r.exit_code, 0) << run << ": " << r.output;
+  }
+  EXPECT_DOUBLE_EQ(io::read_json(dir / "z/FIT.json")["cgd"].get<double>(),
+                   io::read_json(dir / "full/FIT.json")["cgd"].get<double>());
+  const auto r = test::run_gdrag(
+      fmt::format("summarize {0}/full {0}/z --no-figures --out {0}/s", dir.path().string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const io::CsvTable summary = io::CsvTable::read(dir / "s/summary.csv");
+  ASSERT_EQ(summary.rows(), 2u);
+  EXPECT_EQ(summary.numbers("cgd")[0], summary.numbers("cgd")[1]);
 }
 
 TEST(SummarizeCommand, RejectsAFolderWithoutATrajectory) {

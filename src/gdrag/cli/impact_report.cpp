@@ -60,9 +60,10 @@ void run_impact_and_report(const io::ConfigDocument& document,
     if (stage.details.contains("largest_initial_overlap")) {
       const io::Json& overlap = stage.details["largest_initial_overlap"];
       if (overlap["between"].is_string())
-        fmt::print("          the packing's deepest overlap at the start: {:.3g} % of a radius ({})\n",
-                   100.0 * overlap["fraction_of_radius"].get<double>(),
-                   overlap["between"].get<std::string>());
+        fmt::print(
+            "          the packing's deepest overlap at the start: {:.3g} % of a radius ({})\n",
+            100.0 * overlap["fraction_of_radius"].get<double>(),
+            overlap["between"].get<std::string>());
     }
   }
   fmt::print(

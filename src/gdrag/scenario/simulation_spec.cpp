@@ -165,9 +165,10 @@ InitialOverlap check_initial_overlaps(const dem::ParticleStore& particles,
     const double fraction = depth / radius;
     if (fraction > tolerated) {
       if (tolerated == 0.0) fail("{} overlap at the start", between);
-      fail("{} overlap at the start by {:.3g} % of the smaller radius; a packing may overlap by up "
-           "to {:.3g} % (the small overlaps of a settled bed)",
-           between, 100.0 * fraction, 100.0 * tolerated);
+      fail(
+          "{} overlap at the start by {:.3g} % of the smaller radius; a packing may overlap by up "
+          "to {:.3g} % (the small overlaps of a settled bed)",
+          between, 100.0 * fraction, 100.0 * tolerated);
     }
     if (fraction > deepest.fraction) deepest = {fraction, between};
   };
