@@ -25,6 +25,26 @@ if(GDRAG_WITH_OPENCV)
   endif()
 endif()
 
+option(GDRAG_WITH_PYTHON "Build the Python module (auto: when pybind11 and NumPy are found)" ON)
+if(GDRAG_WITH_PYTHON)
+  # Debian's pybind11 and NumPy belong to the system's interpreter; a pyenv or venv python3 that
+  # comes first on PATH lacks them, so the system's is preferred unless one is named.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    set(GDRAG_PYTHON ON)
+    set(GDRAG_PYTHON_INSTALL_DIR
+        "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+        CACHE STRING "Where `cmake --install` puts the Python module, under the prefix")
+  else()
+    message(STATUS "pybind11 or NumPy not found: no Python module (apt install pybind11-dev "
+                   "python3-numpy python3-pytest)")
+  endif()
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 include(cmake/gdrag_part.cmake)
@@ -32,6 +52,9 @@ include(cmake/gdrag_part.cmake)
 configure_file(src/gdrag/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/gdrag/core/version.hpp @ONLY)
 
 add_subdirectory(src/gdrag)
+if(GDRAG_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(GDRAG_BUILD_TESTS)
   enable_testing()
