@@ -107,6 +107,21 @@ TEST(GravityProtocol, ADepositedBedSettlesUnderThePreparationGravity) {
   EXPECT_GT(settled.engine.contact_count(), 2 * bed.grains);
 }
 
+TEST(GravityProtocol, ARelaxationEndedByItsDurationLastsItToTheStep) {
+  SmallImpact s;
+  s.relax_duration = 0.005;  // short of the 5 % expansion: the duration ends it
+  const ImpactSpec spec = test::impact_spec_from(test::small_impact_toml(s));
+  Checkpoint settled = read_checkpoint(test::shared_bed().path("prepared.gdck"));
+  Progress quiet(Progress::Mode::off);
+  const StageReport relaxed =
+      relax_bed(settled.engine, spec.relaxation, spec.bed, *spec.region, Vec3::Zero(), quiet);
+  ASSERT_EQ(relaxed.ended_by.rfind("duration", 0), 0u) << relaxed.ended_by;
+  // A sum of dt's falls short of 0.005 s by rounding; counting in steps, no check is added.
+  const double dt = settled.engine.settings().dt;
+  EXPECT_EQ(relaxed.steps, steps_for(0.005, dt));
+  EXPECT_NEAR(relaxed.simulated_time, 0.005, 0.5 * dt);
+}
+
 TEST(GravityProtocol, InMicrogravityTheBedRelaxesOutOfContact) {
   SmallImpact s;
   s.relax_duration = 0.5;

@@ -233,9 +233,14 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
   int calm_checks = 0;
   report.ended_by = "no relaxation (duration 0)";
   progress.begin("relax", relaxation.duration, engine.particles().size());
-  while (engine.time() - t0 < relaxation.duration) {
-    engine.run(check);
-    report.steps += check;
+  // Counted in steps, so that the stage lasts its duration to the step (a sum of dt's falls
+  // short of it by rounding and would take one check more).
+  const std::uint64_t total =
+      relaxation.duration > 0.0 ? steps_for(relaxation.duration, engine.settings().dt) : 0;
+  while (report.steps < total) {
+    const std::uint64_t steps = std::min(check, total - report.steps);
+    engine.run(steps);
+    report.steps += steps;
     const double t = engine.time() - t0;
     progress.update(t, report.steps);
     expansion = mean_height(engine.particles(), region.floor_z) / h0 - 1;
@@ -249,7 +254,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
       report.ended_by = "settled at the impact's gravity";
       break;
     }
-    if (t >= relaxation.duration)
+    if (report.steps == total)
       report.ended_by =
           fmt::format("duration {} s (expanded by {:.2f} %)", relaxation.duration, 100 * expansion);
   }
