@@ -37,6 +37,7 @@ TEST(FitCommand, WritesTheRequiredKeys) {
     EXPECT_TRUE(json.contains(key) && json[key].is_number()) << key;
   EXPECT_NEAR(json["cgd"].get<double>(), 1.2, 4 * json["cgd_err"].get<double>());
   EXPECT_TRUE(json["bootstrap"].is_object());
+  EXPECT_EQ(json["source"], "traj.csv");  // as seen from FIT.json's folder, not absolute
 }
 
 TEST(FitCommand, CommandLineWinsOverTheSidecar) {

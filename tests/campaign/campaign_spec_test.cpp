@@ -83,6 +83,10 @@ TEST(CampaignPlan, OneBedPerGravityAndOneRunPerPoint) {
   EXPECT_EQ(run.labels["g_tilde"], 1.0);
   EXPECT_EQ(run.labels["material"], "P9230");
   EXPECT_EQ(run.labels["v0"], 1.6);
+  // run.json and bed.json name their files from the campaign's output folder: no absolute paths.
+  EXPECT_EQ(run.labels["config"], "../impact.toml");
+  EXPECT_EQ(run.labels["from"], "beds/P9230_g1/relaxed.gdck");
+  EXPECT_EQ(plan.beds[1].settings["config"], "../impact.toml");
   EXPECT_THAT(run.arguments,
               ElementsAre("run", spec.base_config.string(), "--out", run.dir.string(), "--from",
                           plan.beds[1].checkpoint.string(), "--threads", "3", "--set",

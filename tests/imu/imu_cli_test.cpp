@@ -37,6 +37,7 @@ TEST(ImuCommands, SynthImuThenImuThenAlign) {
   if (io::gnuplot_available()) EXPECT_TRUE(std::filesystem::exists(dir / "imu/samples.png"));
   const io::Trajectory t = io::read_trajectory(dir / "imu/trajectory.csv");
   EXPECT_EQ(*t.meta.mass, 0.01572);
+  EXPECT_EQ(t.meta.extra["accelerometer_file"], "../raw/accelerometer.csv");  // from DIR
   EXPECT_EQ(*t.meta.gravity, 0.0);
   // The reconstruction plays the camera's part: it lies inside the (longer) truth.
   r = run_gdrag("align " + d + "/raw/truth.csv " + d + "/imu/trajectory.csv --out " + d +

@@ -96,6 +96,10 @@ TEST(CheckpointTest, ALayoutThreeCheckpointContinuesAsTheGdragThatWroteIt) {
   const ImpactRunResult result =
       run_impact(test::impact_spec_from(test::read_text(data / "impact.toml")), options);
   ASSERT_EQ(result.stages.size(), 1u);  // the impact only
+  // summary.json names the checkpoint from its own folder, not by an absolute path.
+  const std::filesystem::path from = result.summary["from_checkpoint"].get<std::string>();
+  EXPECT_FALSE(from.is_absolute()) << from;
+  EXPECT_TRUE(std::filesystem::equivalent(here.path() / from, data / "relaxed.gdck"));
   expect_same_trajectory(test::read_text(here / "trajectory.csv"),
                          test::read_text(data / "trajectory.csv"));
 }

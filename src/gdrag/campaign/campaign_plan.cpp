@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/io/atomic_file.hpp"
 
 namespace gdrag::campaign {
 namespace {
@@ -73,8 +74,11 @@ CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
                                  toml_float(gravity > 0 ? -gravity : 0.0)));
       bed.arguments = {"prepare", config, "--out", bed.dir.string(), "--threads", threads_text};
       append_sets(bed.arguments, sets);
+      // Paths in bed.json and run.json are relative to the campaign's output folder, so that
+      // the folders name no absolute path of the machine they were made on.
+      const std::string config_from_out = io::relative_to(config, spec.out_dir);
       bed.settings = {
-          {"bed", variant.name}, {"gravity", gravity}, {"config", config}, {"set", sets}};
+          {"bed", variant.name}, {"gravity", gravity}, {"config", config_from_out}, {"set", sets}};
       const std::size_t bed_index = plan.beds.size();
 
       for (const double v0 : spec.v0) {
@@ -94,10 +98,14 @@ CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
             "run",       config,      "--out", run.dir.string(), "--from", bed.checkpoint.string(),
             "--threads", threads_text};
         append_sets(run.arguments, run_sets);
-        run.labels = {{"label", run.label},       {"bed", run.bed},
-                      {"material", run.material}, {"g_tilde", run.g_tilde},
-                      {"gravity", run.gravity},   {"v0", run.v0},
-                      {"config", config},         {"from", bed.checkpoint.string()},
+        run.labels = {{"label", run.label},
+                      {"bed", run.bed},
+                      {"material", run.material},
+                      {"g_tilde", run.g_tilde},
+                      {"gravity", run.gravity},
+                      {"v0", run.v0},
+                      {"config", config_from_out},
+                      {"from", io::relative_to(bed.checkpoint, spec.out_dir)},
                       {"set", run_sets}};
         plan.runs.push_back(std::move(run));
       }

@@ -5,6 +5,7 @@
 #include "gdrag/analysis/trajectory_analysis.hpp"
 #include "gdrag/cli/cli_support.hpp"
 #include "gdrag/core/error.hpp"
+#include "gdrag/io/atomic_file.hpp"
 
 namespace gdrag::cli {
 namespace {
@@ -77,7 +78,13 @@ void add_fit_command(CLI::App& app) {
     const analysis::TrajectoryAnalysis result =
         analysis::analyze_trajectory_file(args->trajectory, args->options);
     print_summary(result);
-    if (!args->out.empty()) io::write_json(args->out, analysis::analysis_to_json(result));
+    if (!args->out.empty()) {
+      // FIT.json names its trajectory as seen from its own folder.
+      analysis::TrajectoryAnalysis named = result;
+      named.source =
+          io::relative_to(args->trajectory, std::filesystem::absolute(args->out).parent_path());
+      io::write_json(args->out, analysis::analysis_to_json(named));
+    }
     if (!args->residuals.empty()) analysis::write_residuals(args->residuals, result);
     if (!args->plot.empty()) analysis::plot_fit(result, {args->plot});
   });

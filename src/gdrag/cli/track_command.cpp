@@ -62,7 +62,11 @@ void run(TrackOptions& options) {
   vision::OverlayStrip overlay;
   const vision::TrackResult result = vision::track(*source, settings, &overlay);
   vision::write_positions(out / "positions.csv", result);
-  io::write_trajectory(out / "trajectory.csv", vision::track_trajectory(result, settings));
+  io::Trajectory trajectory = vision::track_trajectory(result, settings);
+  // The frames as the user named them, seen from DIR (the description holds the path as given).
+  trajectory.meta.extra["frames"] = io::relative_to(options.frames, out);
+  trajectory.meta.extra["frames_read"] = result.source;
+  io::write_trajectory(out / "trajectory.csv", trajectory);
   overlay.write(out / "overlay.png");
 
   const double measured_px = vision::median_rim_radius(result);

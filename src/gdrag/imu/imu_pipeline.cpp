@@ -64,7 +64,13 @@ ImuRun process_imu_record(ImuRecord record, const std::filesystem::path& acceler
 
 void write_imu_run(const std::filesystem::path& dir, const ImuRun& run) {
   io::ensure_directory(dir);
-  io::write_trajectory(dir / "trajectory.csv", run.reconstruction.trajectory);
+  io::Trajectory trajectory = run.reconstruction.trajectory;
+  // The sidecar names the two files as seen from its own folder.
+  for (const char* key : {"accelerometer_file", "gyroscope_file"})
+    if (trajectory.meta.extra.contains(key))
+      trajectory.meta.extra[key] =
+          io::relative_to(trajectory.meta.extra[key].get<std::string>(), dir);
+  io::write_trajectory(dir / "trajectory.csv", trajectory);
   io::write_json(dir / "phases.json", to_json(run.phases));
 }
 

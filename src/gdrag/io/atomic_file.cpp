@@ -51,4 +51,13 @@ void ensure_directory(const std::filesystem::path& dir) {
          error ? error.message() : "a file of that name is in the way");
 }
 
+std::string relative_to(const std::filesystem::path& path, const std::filesystem::path& base) {
+  std::error_code error;
+  const auto from = std::filesystem::weakly_canonical(std::filesystem::absolute(base), error);
+  const auto to = std::filesystem::weakly_canonical(std::filesystem::absolute(path), error);
+  if (error) return path.generic_string();
+  const std::filesystem::path relative = to.lexically_relative(from);
+  return relative.empty() ? path.generic_string() : relative.generic_string();
+}
+
 }  // namespace gdrag::io

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <string>
 
 namespace gdrag::io {
 
@@ -31,5 +32,10 @@ void write_file_atomically(const std::filesystem::path& target,
 
 // Creates `dir` (and parents) or fails with a message naming it.
 void ensure_directory(const std::filesystem::path& dir);
+
+// `path` as seen from the folder `base` ("../beds/b/relaxed.gdck"), so that an output names its
+// inputs without the absolute paths of the machine it was made on; `path` as given when the two
+// share no root.
+std::string relative_to(const std::filesystem::path& path, const std::filesystem::path& base);
 
 }  // namespace gdrag::io

@@ -185,7 +185,7 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
                    {"threads", result.threads},
                    {"dt", bed.engine.settings().dt}};
   if (const auto source = checkpoint_source(spec, options.from_checkpoint); !source.empty())
-    summary["from_checkpoint"] = source.string();
+    summary["from_checkpoint"] = io::relative_to(source, options.out_dir);
   if (spec.projectile) {
     ImpactContext context{spec, bed.region, result.bed, options.out_dir};
     ImpactOutcome& impact = result.impact.emplace(run_impact_stage(bed.engine, context, progress));
