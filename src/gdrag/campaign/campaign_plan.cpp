@@ -158,7 +158,10 @@ std::string command_line(const std::filesystem::path& executable,
     return out + "'";
   };
   std::string line = quoted(executable.string());
-  for (const std::string& word : arguments) line += " " + quoted(word);
+  for (const std::string& word : arguments) {
+    line += ' ';  // two appends: `" " + quoted(word)` trips GCC 12's false -Wrestrict
+    line += quoted(word);
+  }
   return line;
 }
 
