@@ -63,6 +63,46 @@ TEST(RunSummary, RecoversThePaperLawsFromASyntheticCampaign) {
   }
 }
 
+TEST(RunSummary, TheDepthTermAcrossGravitiesIsALineThroughZero) {
+  // κ = 5 g̃ N/m at g̃ = 0.166, 0.38 and 1 (three speeds each), C_gd 1.3 throughout.
+  test::TempDir dir;
+  std::vector<std::filesystem::path> runs;
+  int seed = 1;
+  for (double g_tilde : {0.166, 0.38, 1.0})
+    for (double v0 : {0.9, 1.5, 2.1}) {
+      SyntheticImpact spec;
+      spec.gravity = 9.81 * g_tilde;
+      spec.v0 = v0;
+      spec.gamma = gamma_from_cgd(1.3, spec.bulk_density, spec.diameter);
+      spec.kappa = 5.0 * g_tilde;
+      spec.noise = {1e-5, 0.002, 0.05};
+      spec.seed = seed++;
+      const auto run = dir / fmt::format("g{}_v{}", g_tilde, v0);
+      std::filesystem::create_directories(run);
+      io::write_trajectory(run / "trajectory.csv", synthesize_drag_trajectory(spec));
+      test::write_text(run / "run.json",
+                       fmt::format(R"({{"g_tilde": {}, "material": "P9230"}})", g_tilde));
+      runs.push_back(run);
+    }
+  SummaryOptions options;
+  options.figures = io::gnuplot_available();
+  const Summary s = summarize_runs(runs, options, dir / "out");
+  ASSERT_EQ(s.laws.kappa_laws.size(), 1u);
+  const KappaLaw& law = s.laws.kappa_laws[0];
+  EXPECT_EQ(law.material, "P9230");
+  EXPECT_EQ(law.line.points, 9u);
+  // The fits recover each κ to a few mN/m (their own tests); the slope to well under 1 %.
+  EXPECT_NEAR(law.line.slope, 5.0, 0.02);
+  ASSERT_EQ(s.laws.groups.size(), 3u);
+  for (const DragGroup& g : s.laws.groups) {
+    ASSERT_TRUE(g.kappa && g.kappa_scaled) << g.g_tilde;
+    EXPECT_NEAR(g.kappa->mean, 5.0 * g.g_tilde, 0.03) << g.g_tilde;
+    // κ/(ρ_b g A) with ρ_b 30 kg/m³ and A = π (0.016 m)²: the same at every gravity.
+    EXPECT_NEAR(g.kappa_scaled->mean, 5.0 / (30.0 * 9.81 * 8.0425e-4), 0.05) << g.g_tilde;
+  }
+  if (options.figures) EXPECT_TRUE(std::filesystem::exists(dir / "out" / "fig6_kappa.png"));
+}
+
 TEST(RunSummary, AFailedRunIsReportedNotFatal) {
   test::TempDir dir;
   std::vector<std::filesystem::path> runs = write_campaign(dir);

@@ -63,7 +63,10 @@ io::Json laws_json(const ScalingLaws& laws, const std::vector<RunRecord>& runs) 
                       {"bulk_density", g.bulk_density},
                       {"runs", names},
                       {"cgd", mean_json(g.cgd)},
-                      {"inverse_speed_fit", optional_line(g.inverse_speed)}});
+                      {"inverse_speed_fit", optional_line(g.inverse_speed)},
+                      {"kappa", g.kappa ? mean_json(*g.kappa) : io::Json(nullptr)},
+                      {"kappa_over_rho_g_area",
+                       g.kappa_scaled ? mean_json(*g.kappa_scaled) : io::Json(nullptr)}});
   }
   json["cgd_groups"] = groups;
   json["k"] = laws.k ? mean_json(*laws.k) : io::Json(nullptr);
@@ -80,6 +83,13 @@ io::Json laws_json(const ScalingLaws& laws, const std::vector<RunRecord>& runs) 
                      {"w_err", p.w_err},
                      {"runs", p.points}});
   json["peak_laws"] = {{"reference_speed", laws.peak_reference_speed}, {"fits", peaks}};
+  io::Json kappa_laws = io::Json::array();
+  for (const KappaLaw& k : laws.kappa_laws)
+    kappa_laws.push_back({{"material", k.material},
+                          {"slope", k.line.slope},
+                          {"slope_err", k.line.slope_err},
+                          {"runs", k.line.points}});
+  json["kappa_laws"] = kappa_laws;
   return json;
 }
 
@@ -167,6 +177,10 @@ std::string markdown(const std::vector<RunRecord>& runs, const ScalingLaws& laws
           "{:.3f} | |\n",
           g.g_tilde, g.bulk_density, g.inverse_speed->slope, g.inverse_speed->slope_err,
           g.inverse_speed->intercept, g.inverse_speed->intercept_err);
+    if (g.kappa)
+      md += fmt::format(
+          "| κ, g̃ = {:.3g}, ρ_b = {:.4g} | {:.3f} N/m (spread {:.3f}); κ/(ρ_b g A) = {:.2f} | |\n",
+          g.g_tilde, g.bulk_density, g.kappa->mean, g.kappa->spread, g.kappa_scaled->mean);
   }
   md += fmt::format("| k (average of the fits) | {} m/s | 2.1 m/s |\n", error_text(laws.k));
   md += fmt::format("| C∞ (average of the fits) | {} | 1.3 |\n", error_text(laws.c_inf));
@@ -181,6 +195,10 @@ std::string markdown(const std::vector<RunRecord>& runs, const ScalingLaws& laws
         "{:.2g} | β = {} |\n",
         p.g_tilde, laws.peak_reference_speed, p.beta, p.beta_err, p.w, p.w_err,
         p.g_tilde < 0.01 ? "1.6 ± 0.4" : "1.3 ± 0.1 (1 g)");
+  for (const KappaLaw& k : laws.kappa_laws)
+    md += fmt::format("| κ = s g̃{} | s = {:.3f} ± {:.3f} N/m ({} runs) | |\n",
+                      k.material.empty() ? "" : ", " + k.material, k.line.slope, k.line.slope_err,
+                      k.line.points);
   return md;
 }
 

@@ -34,7 +34,8 @@ struct Summary {
 RunRecord analyze_run(const std::filesystem::path& dir, const SummaryOptions& options);
 
 // Writes into out_dir: summary.csv, summary.md, summary.json and, with figures,
-// fig2_vz, fig3_cgd, fig4_stress, fig5_peak as .png and .svg. UserError when no run could be
+// fig2_vz, fig3_cgd, fig4_stress, fig5_peak (and fig6_kappa, κ against g̃, when a bed has
+// runs at two gravities or more) as .png and .svg. UserError when no run could be
 // fitted (the message lists why each failed).
 Summary summarize_runs(const std::vector<std::filesystem::path>& dirs,
                        const SummaryOptions& options, const std::filesystem::path& out_dir);

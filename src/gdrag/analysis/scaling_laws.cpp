@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace gdrag::analysis {
 namespace {
@@ -45,18 +46,28 @@ ScalingLaws fit_scaling_laws(const std::vector<RunRecord>& runs, const ScalingOp
   std::vector<double> ks, c_infs, k_errs, c_inf_errs;
   std::vector<double> energy, stress;
   for (const auto& [key, indices] : members) {
-    DragGroup group{key.first, key.second, indices, {}, {}};
-    std::vector<double> cgd, cgd_err, inverse_v0;
+    DragGroup group{key.first, key.second, indices, {}, {}, {}, {}};
+    std::vector<double> cgd, cgd_err, inverse_v0, kappa, kappa_err, kappa_scaled;
     for (std::size_t i : indices) {
       const TrajectoryAnalysis& a = *runs[i].analysis;
       cgd.push_back(a.cgd);
       cgd_err.push_back(a.cgd_err);
       inverse_v0.push_back(1.0 / a.fit.v0);
+      if (a.fit.kappa_fitted && a.gravity > 0.0) {
+        kappa.push_back(a.fit.kappa);
+        kappa_err.push_back(a.fit.kappa_err);
+        kappa_scaled.push_back(a.fit.kappa / (a.bulk_density * a.gravity * a.area));
+      }
       if (!is_microgravity(key.first, options)) continue;
       energy.insert(energy.end(), a.stress.energy_density.begin(), a.stress.energy_density.end());
       stress.insert(stress.end(), a.stress.stress.begin(), a.stress.stress.end());
     }
     group.cgd = weighted_mean(cgd, cgd_err);
+    if (!is_microgravity(key.first, options) && !kappa.empty()) {
+      // Plain means: the fits' κ errors (a few mN/m) are far below their spread over v0.
+      group.kappa = weighted_mean(kappa);
+      group.kappa_scaled = weighted_mean(kappa_scaled);
+    }
     if (!is_microgravity(key.first, options) && indices.size() >= 3) {
       std::vector<double> weights;
       for (double e : cgd_err) weights.push_back(1.0 / (e * e));
@@ -81,6 +92,23 @@ ScalingLaws fit_scaling_laws(const std::vector<RunRecord>& runs, const ScalingOp
   if (stress.size() >= 3) {
     laws.stress_through_zero = fit_line_through_zero(energy, stress);
     laws.stress_free = fit_line(energy, stress);
+  }
+  std::map<std::string, KappaLaw> kappa_by_bed;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!runs[i].analysis || is_microgravity(runs[i].g_tilde, options)) continue;
+    const TrajectoryAnalysis& a = *runs[i].analysis;
+    if (!a.fit.kappa_fitted) continue;
+    KappaLaw& law = kappa_by_bed[runs[i].material];
+    law.material = runs[i].material;
+    law.g_tilde.push_back(runs[i].g_tilde);
+    law.kappa.push_back(a.fit.kappa);
+    law.kappa_err.push_back(a.fit.kappa_err);
+  }
+  for (auto& [material, law] : kappa_by_bed) {
+    const std::set<double> gravities(law.g_tilde.begin(), law.g_tilde.end());
+    if (gravities.size() < 2) continue;
+    law.line = fit_line_through_zero(law.g_tilde, law.kappa);
+    laws.kappa_laws.push_back(law);
   }
   for (const auto& [g, indices] : by_gravity) {
     std::vector<double> v0, peak;

@@ -2,7 +2,9 @@
 // The cross-run laws of the paper, fitted over many analysed trajectories:
 //   C_gd against v0 per (g̃, ρ_b) (mean in microgravity, C'_gd = k/v0 + C∞ with gravity),
 //   the effective-stress slope over all g̃ = 0 runs (Fig. 4),
-//   F_p/ρ_b = w (v0/v_b)^β per g̃ (Fig. 5).
+//   F_p/ρ_b = w (v0/v_b)^β per g̃ (Fig. 5),
+//   and, beyond the paper, the depth term κ across gravities: κ = s g̃ per bed, and the
+//   dimensionless κ/(ρ_b g A) per group.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -41,6 +43,17 @@ struct DragGroup {
   std::vector<std::size_t> runs;      // indices into the run list
   MeanValue cgd;                      // weighted by the fits' errors
   std::optional<Line> inverse_speed;  // C'_gd = slope/v0 + intercept: slope = k, intercept = C∞
+  // With gravity: the mean fitted κ (N/m) and κ/(ρ_b g A), a hydrostatic-like resistance in
+  // units of the bed's weight per depth over the projectile's cross-section.
+  std::optional<MeanValue> kappa, kappa_scaled;
+};
+
+// κ against g̃ for one bed (material label), over its runs with gravity: a line through zero,
+// κ = slope g̃, when it has runs at two gravities or more.
+struct KappaLaw {
+  std::string material;
+  Line line;
+  std::vector<double> g_tilde, kappa, kappa_err;  // the runs'
 };
 
 struct PeakLaw {
@@ -57,6 +70,7 @@ struct ScalingLaws {
   std::size_t stress_points = 0;
   std::vector<PeakLaw> peaks;  // one per g̃
   double peak_reference_speed = 1.0;
+  std::vector<KappaLaw> kappa_laws;  // one per bed with two gravities or more
 };
 
 // Groups need no minimum; a line needs 3 runs (2 for the mean), else it is left empty.

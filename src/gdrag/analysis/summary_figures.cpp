@@ -228,6 +228,10 @@ std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws&
   if (x_max > 0 && y_max > 0)
     script += fmt::format("set xrange [0:{}]\nset yrange [0:{}]\n", round_up(1.05 * x_max),
                           round_up(1.05 * y_max));
+  else  // no microgravity run: an empty frame that says so, not a gnuplot error
+    script +=
+        "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no runs at g = 0' at 0.5,0.5 "
+        "center\n";
   return script + "plot " + plots + "\n";
 }
 
@@ -282,6 +286,34 @@ std::string peak_script(const std::vector<RunRecord>& runs, const ScalingLaws& l
   return script + "plot " + plots + "\n";
 }
 
+// Beyond the paper: κ against g̃ per bed, the runs and the line through zero.
+std::string kappa_script(const ScalingLaws& laws) {
+  std::string script, plots;
+  double g_hi = 0.0, kappa_hi = 0.0;
+  for (std::size_t k = 0; k < laws.kappa_laws.size(); ++k) {
+    const KappaLaw& law = laws.kappa_laws[k];
+    std::vector<std::vector<double>> rows;
+    for (std::size_t i = 0; i < law.g_tilde.size(); ++i) {
+      rows.push_back({law.g_tilde[i], law.kappa[i]});
+      g_hi = std::max(g_hi, law.g_tilde[i]);
+      kappa_hi = std::max(kappa_hi, law.kappa[i]);
+    }
+    script += io::gnuplot_datablock(fmt::format("k{}", k), rows);
+    const std::string name = law.material.empty() ? "" : law.material + ": ";
+    plots += fmt::format(
+        "{}$k{} using 1:2 with points pt {} ps 1.3 lc {} title {}, {}*x lw 2 lc {} title {}",
+        plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1, io::gnuplot_quote(name + "runs"),
+        law.line.slope, k + 1,
+        io::gnuplot_quote(fmt::format("{}κ = ({:.3f} ± {:.3f} N/m) g̃", name, law.line.slope,
+                                      law.line.slope_err)));
+  }
+  script += fmt::format(
+      "set grid\nset key top left Left reverse font ',10'\nset xlabel 'g̃ = g/g_{{Earth}}'\n"
+      "set ylabel 'κ (N/m)'\nset xrange [0:{}]\nset yrange [0:{}]\n",
+      1.1 * g_hi, 1.25 * kappa_hi);
+  return script + "plot " + plots + "\n";
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> write_summary_figures(const std::vector<RunRecord>& runs,
@@ -299,6 +331,7 @@ std::vector<std::filesystem::path> write_summary_figures(const std::vector<RunRe
              static_cast<int>(std::max<std::size_t>(620 * beds, 900)), 720));
   add(render(stress_script(runs, laws, options.scaling), out_dir, "fig4_stress", 1000, 650));
   add(render(peak_script(runs, laws), out_dir, "fig5_peak", 800, 750));
+  if (!laws.kappa_laws.empty()) add(render(kappa_script(laws), out_dir, "fig6_kappa", 800, 600));
   return files;
 }
 
