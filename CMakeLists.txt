@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GDRAG_BUILD_TESTS "Build the test suite" ON)
 option(GDRAG_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(GDRAG_WITH_OPENCV "Build camera tracking with OpenCV (auto: when found)" ON)
+option(GDRAG_BUILD_FUZZERS "Build the libFuzzer targets (clang; the `fuzz` preset)" OFF)
 
 # Every dependency comes from Debian's packages (see README: one apt-get line).
 find_package(CLI11 REQUIRED)
@@ -61,6 +62,8 @@ if(GDRAG_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+elseif(GDRAG_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(GDRAG_BUILD_BENCHMARKS)
