@@ -38,6 +38,11 @@ TEST(ImuCommands, SynthImuThenImuThenAlign) {
   const io::Trajectory t = io::read_trajectory(dir / "imu/trajectory.csv");
   EXPECT_EQ(*t.meta.mass, 0.01572);
   EXPECT_EQ(t.meta.extra["accelerometer_file"], "../raw/accelerometer.csv");  // from DIR
+  // The sidecar carries the impact the phases found, and the fit starts there.
+  EXPECT_EQ(t.meta.extra["impact_time"], phases.at("impact"));
+  const auto fit = run_gdrag("fit " + d + "/imu/trajectory.csv --depth-range 0 0.12");
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  EXPECT_THAT(fit.output, HasSubstr("(sidecar impact_time)"));
   EXPECT_EQ(*t.meta.gravity, 0.0);
   // The reconstruction plays the camera's part: it lies inside the (longer) truth.
   r = run_gdrag("align " + d + "/raw/truth.csv " + d + "/imu/trajectory.csv --out " + d +

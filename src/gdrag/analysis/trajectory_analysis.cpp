@@ -54,7 +54,14 @@ TrajectoryAnalysis analyze_trajectory(const io::Trajectory& trajectory,
          options.window.min_points);
 
   a.motion = vertical_motion(trajectory, a.mass, a.gravity);
-  a.onset = detect_onset(a.motion, a.gravity, options.onset, source);
+  // A record whose maker found its impact (an IMU reconstruction's phases) says when in the
+  // sidecar's impact_time; a given --onset still wins.
+  OnsetOptions onset_options = options.onset;
+  const bool from_sidecar = !onset_options.time && meta.extra.contains("impact_time") &&
+                            meta.extra["impact_time"].is_number();
+  if (from_sidecar) onset_options.time = meta.extra["impact_time"].get<double>();
+  a.onset = detect_onset(a.motion, a.gravity, onset_options, source);
+  if (from_sidecar) a.onset.method = "sidecar impact_time";
   a.window = select_window(a.motion, a.onset, a.diameter, meta.surface_z, meta.floor_z,
                            options.window, source);
   a.entry_depth = a.window.depth[a.onset.index];

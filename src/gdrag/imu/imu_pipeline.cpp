@@ -52,6 +52,9 @@ ImuRun process_imu_record(ImuRecord record, const std::filesystem::path& acceler
   meta.surface_z = interpolate(times, heights, impact);
   meta.v0 = interpolate(times, speeds, impact);
   meta.extra["source"] = "imu";
+  // The impact the phases found: `gdrag fit` starts there unless told otherwise.
+  meta.extra["impact_time"] = impact;
+  meta.extra["impact_time_uncertainty"] = run.phases.impact->uncertainty;
   meta.extra["accelerometer_file"] = accelerometer.string();
   meta.extra["gyroscope_file"] = gyroscope.string();
   meta.extra["streams"] = to_json(run.record.alignment);
