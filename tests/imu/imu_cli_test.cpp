@@ -40,7 +40,8 @@ TEST(ImuCommands, SynthImuThenImuThenAlign) {
   EXPECT_EQ(t.meta.extra["accelerometer_file"], "../raw/accelerometer.csv");  // from DIR
   // The sidecar carries the impact the phases found, and the fit starts there.
   EXPECT_EQ(t.meta.extra["impact_time"], phases.at("impact"));
-  const auto fit = run_gdrag("fit " + d + "/imu/trajectory.csv --depth-range 0 0.12");
+  const auto fit =
+      run_gdrag("fit " + d + "/imu/trajectory.csv --depth-range 0 0.12 --bulk-density 70");
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
   EXPECT_THAT(fit.output, HasSubstr("(sidecar impact_time)"));
   EXPECT_EQ(*t.meta.gravity, 0.0);
