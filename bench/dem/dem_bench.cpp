@@ -1,5 +1,5 @@
 // Google Benchmarks of the engine's kernels: the contact law alone, a whole step of a dense bed
-// and the neighbour-list build. Run: build/release/bench/dem/bench_dem
+// and the neighbor-list build. Run: build/release/bench/dem/bench_dem
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -107,7 +107,7 @@ BENCHMARK(BM_EngineStepPaperSizeBed)
     ->MinTime(3.0)
     ->Unit(benchmark::kMillisecond);
 
-// The neighbour-list build (binning, sorting, the full list with history carried over).
+// The neighbor-list build (binning, sorting, the full list with history carried over).
 void BM_NeighborListBuild(benchmark::State& state) {
   omp_set_num_threads(static_cast<int>(state.range(0)));
   Engine engine = dense_bed(30);

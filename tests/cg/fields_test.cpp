@@ -193,7 +193,7 @@ io::Snapshot ring_state() {
         const std::size_t k = static_cast<std::size_t>(id(ring, layer, n));
         const Vec3& p = s.positions[k];
         const Vec3 er = Vec3(p.x(), p.y(), 0).normalized(), et(-er.y(), er.x(), 0.0);
-        if (ring + 1 < rings)  // outward neighbour pushes inward, with some tangential friction
+        if (ring + 1 < rings)  // outward neighbor pushes inward, with some tangential friction
           s.contacts.push_back({id(ring, layer, n), id(ring + 1, layer, n), p + 0.5e-3 * er,
                                 -(1.0 + 0.1 * ring) * er + 0.3 * et});
         if (layer + 1 < layers)

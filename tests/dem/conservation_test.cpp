@@ -54,7 +54,7 @@ TEST(Conservation, EnergyElasticFrictionlessBox) {
   const double e1 = engine.energy().total();
   EXPECT_LT(std::abs(e1 - e0) / e0, 1e-6) << "E0 = " << e0 << ", E1 = " << e1;
   EXPECT_GT(engine.neighbor_stats().rebuilds, 1u)
-      << "the gas should have needed new neighbour lists";
+      << "the gas should have needed new neighbor lists";
 }
 
 // Without walls or gravity, dissipative frictional collisions keep linear and angular momentum.

@@ -1,4 +1,4 @@
-// The neighbour search must never miss a contact, also with a large particle among grains.
+// The neighbor search must never miss a contact, also with a large particle among grains.
 #include <omp.h>
 
 #include <random>

@@ -50,7 +50,7 @@ TEST(ConfigOverride, ReplacesAddsAndIndexes) {
        parse_override("gravity.vector[2]=-1.62"), parse_override("\"odd key\".x=[1, 2]")});
   const auto& root = doc.root();
   EXPECT_EQ(root.table("projectile").number("v0"), 1.5);
-  EXPECT_EQ(root.table("projectile").number("diameter"), 0.032);  // neighbours untouched
+  EXPECT_EQ(root.table("projectile").number("diameter"), 0.032);  // neighbors untouched
   EXPECT_EQ(root.table("impact").number("gravity"), 0.0);         // created with its table
   EXPECT_EQ(root.tables("materials")[0]->string("preset"), "epp-p9270");
   EXPECT_EQ(root.tables("materials")[1]->string("name"), "wall");

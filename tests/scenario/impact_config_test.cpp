@@ -104,7 +104,7 @@ TEST(ImpactConfig, GdragRunWritesTheOutputsAndGdragBenchTimesTheImpact) {
     EXPECT_TRUE(summary.contains(key)) << key;
   EXPECT_EQ(summary["stop_reason"], "time_limit");
   EXPECT_EQ(summary["threads"], 2);
-  // Every stage says how often the neighbour list was rebuilt (for tuning the skin).
+  // Every stage says how often the neighbor list was rebuilt (for tuning the skin).
   ASSERT_TRUE(summary["stages"].is_array() && !summary["stages"].empty());
   for (const io::Json& stage : summary["stages"])
     EXPECT_TRUE(stage.contains("neighbor_rebuilds") && stage["neighbor_rebuilds"].is_number())

@@ -9,7 +9,7 @@
 namespace gdrag::cg {
 namespace {
 
-// Neighbouring levels see overlapping kernels, so their radii are not independent: the fit's
+// Neighboring levels see overlapping kernels, so their radii are not independent: the fit's
 // standard errors are inflated by √(ℓ/h), ℓ = 2√π w the correlation length of Gaussian-smoothed
 // noise (the integral of its autocorrelation, a Gaussian of standard deviation √2 w).
 double correlation_inflation(double width, double spacing) {

@@ -456,7 +456,7 @@ void Engine::for_grain_blocks(Body&& body) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Neighbour search
+// Neighbor search
 
 std::array<std::int64_t, 3> Engine::cell_of_point(const Vec3& x) const {
   const double inv = 1.0 / cell_size_;
@@ -573,7 +573,7 @@ void Engine::build_grain_pairs(const std::vector<std::uint32_t>& old_of_new, con
     const std::int64_t own = cx + nx_ * (cy + ny_ * cz);
     // (The check of i's own cell only guards the half stencil's assumption.)
     if (sorted && cell_start_[own] <= i && i < cell_start_[own + 1]) {
-      // Cells x − 1 … x + 1 of a grid row are neighbours in the order: each row of the stencil
+      // Cells x − 1 … x + 1 of a grid row are neighbors in the order: each row of the stencil
       // is one run of grains, scanned without a branch (about one candidate in four is kept,
       // which a branch would mispredict).
       auto scan = [&](std::uint32_t from, std::uint32_t to) {

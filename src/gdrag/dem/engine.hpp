@@ -2,7 +2,7 @@
 // The DEM engine: owns the particles, walls and contact state and advances them one
 // velocity-Verlet step at a time. It knows no files, configs or stages (scenario/ does).
 //
-// Neighbour search: grains ("small" particles, radius ≤ large_ratio × the smallest radius) are
+// Neighbor search: grains ("small" particles, radius ≤ large_ratio × the smallest radius) are
 // binned in a cell grid sized to the largest grain and kept in a half Verlet list with a skin;
 // the list is rebuilt when a grain has moved half the skin. Large particles (a projectile ten
 // times a grain) stay out of the grid: each has its own list of nearby grains, found by querying
@@ -91,7 +91,7 @@ class Engine {
   // applied when the run returns.
   template <class AfterStep>
   std::uint64_t run_watching(std::uint64_t steps, AfterStep&& after_step);
-  // Rebuilds the neighbour lists now (they rebuild themselves when needed; for benchmarks).
+  // Rebuilds the neighbor lists now (they rebuild themselves when needed; for benchmarks).
   void rebuild_neighbors() { rebuild(); }
   // Whether a step may kick and drift the grains inside the pair pass (see the top of this
   // file; on by default). Either way gives the same bits: the switch is for tests and timings.
@@ -137,7 +137,7 @@ class Engine {
     return p_.force[index] - p_.mass[index] * settings_.gravity;
   }
 
-  // Checkpoints: the whole state (particles in their current order, neighbour lists, contact
+  // Checkpoints: the whole state (particles in their current order, neighbor lists, contact
   // history, clocks), so that a loaded engine continues bit-identically to the saved one.
   void save(std::ostream& out) const;
   // Throws UserError when the data is damaged or not an engine state of this version.
@@ -187,7 +187,7 @@ class Engine {
   // The drift's maxima (squared, per thread) into grain_drift_, drift_bound_ and speed_bound_.
   void finish_drift(const std::vector<double>& farthest, const std::vector<double>& fastest);
   void drift_large();
-  // Whether no neighbour list can go stale in this step's drift (see the top of this file).
+  // Whether no neighbor list can go stale in this step's drift (see the top of this file).
   bool drift_fits_lists() const;
   void kick_grains();
   void kick_large();
@@ -298,7 +298,7 @@ class Engine {
   std::vector<std::uint32_t> grid_order_;  // grain indices by cell (identity when sorted)
 
   PairList pairs_;
-  // Buffers kept between neighbour-list builds (the previous list, the search's partners), so
+  // Buffers kept between neighbor-list builds (the previous list, the search's partners), so
   // that a build reuses memory instead of touching fresh pages.
   PairList spare_pairs_;
   std::vector<std::vector<std::uint32_t>> search_buffers_;

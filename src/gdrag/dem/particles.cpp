@@ -33,7 +33,7 @@ void ParticleStore::fix(std::size_t k) {
 
 namespace {
 // values[k] = values[order[k]]. The scratch buffer is kept from call to call: grains are sorted
-// at every neighbour-list build, and fresh buffers of that size would be new pages each time.
+// at every neighbor-list build, and fresh buffers of that size would be new pages each time.
 template <class T>
 void apply(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
   thread_local std::vector<T> kept;

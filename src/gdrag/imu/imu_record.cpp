@@ -137,7 +137,7 @@ ImuRecord combine_streams(MetaWearRecord accelerometer, MetaWearRecord gyroscope
     alignment.refined_by_correlation = true;
   }
   alignment.gyroscope_start = gyro.time.front();
-  // Non-zero between a bridged gyroscope sample and its neighbours.
+  // Non-zero between a bridged gyroscope sample and its neighbors.
   std::vector<double> gyro_bridged(gyroscope.bridged.begin(), gyroscope.bridged.end());
 
   for (std::size_t i = 0; i < acc.time.size(); ++i) {

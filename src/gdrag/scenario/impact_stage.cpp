@@ -201,7 +201,7 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   out.stage.simulated_time = engine.time() - t0;
   out.stage.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   out.stage.ended_by = stop_reason_text(out.reason);
-  // How often the grains' neighbour list was rebuilt: the cost that `[neighbor] impact_skin`
+  // How often the grains' neighbor list was rebuilt: the cost that `[neighbor] impact_skin`
   // trades against the pairs a larger skin adds.
   out.stage.details["neighbor_rebuilds"] = engine.neighbor_stats().rebuilds - rebuilds_before;
   progress.end(out.stage.ended_by);

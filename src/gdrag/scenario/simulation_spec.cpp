@@ -181,7 +181,7 @@ InitialOverlap check_initial_overlaps(const dem::ParticleStore& particles,
         record(particles.radius[k] - gap, particles.radius[k],
                fmt::format("particle {} and wall {}", particles.id[k], w));
     }
-  // Hash grid of cell = largest diameter: each pair is checked in one of the 27 neighbour cells.
+  // Hash grid of cell = largest diameter: each pair is checked in one of the 27 neighbor cells.
   double largest = 0;
   for (double r : particles.radius) largest = std::max(largest, r);
   const double cell = 2 * largest;

@@ -31,7 +31,7 @@ struct SimulationSpec {
   OutputSpec output;
   // [neighbor] impact_skin: the grains' skin from the projectile's launch on (impact configs).
   // Grains hit at v0 move far faster than a settling or relaxing bed, so a thicker skin saves
-  // neighbour-list builds there. Unset: the skin stays.
+  // neighbor-list builds there. Unset: the skin stays.
   std::optional<double> impact_skin;
   double rayleigh_time = 0.0;  // smallest over the particles, s
   std::string config_hash;     // of the config text
