@@ -181,6 +181,14 @@ TEST(FitCommand, AWriteThatFailsNamesTheFileAndLeavesNothingBehind) {
   EXPECT_EQ(WEXITSTATUS(status), 1) << output;
   EXPECT_THAT(output, HasSubstr("writing '" + (dir / "out" / "FIT.json").string() + "' failed"));
   EXPECT_TRUE(std::filesystem::is_empty(dir / "out"));  // no FIT.json, no temporary file
+
+  // A folder that is a file: one line naming the file.
+  test::write_text(dir / "plain", "");
+  const auto r = test::run_gdrag(
+      fmt::format("fit {} --out {}", csv.string(), (dir / "plain" / "FIT.json").string()));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("cannot write '" + (dir / "plain" / "FIT.json").string() +
+                                  "': the folder is missing or not writable"));
 }
 
 TEST(SummarizeCommand, RejectsAFolderWithoutATrajectory) {
