@@ -1,4 +1,10 @@
 // Config errors name their key; the CLI runs an impact end to end (`gdrag run`, `gdrag bench`).
+#include <sys/wait.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -155,6 +161,36 @@ TEST(ImpactConfig, GdragRunRefusesADamagedCheckpointClearly) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("gdrag: error: "));
   EXPECT_THAT(r.output, HasSubstr("bed.gdck: checkpoint format version"));
+}
+
+}  // namespace
+}  // namespace gdrag::scenario
+
+namespace gdrag::scenario {
+namespace {
+
+// SIGTERM (and SIGINT, the same path) during a long stage: the run ends with 128 + the signal,
+// says what is kept, and leaves no half-written file. The demo's 25,000-grain preparation lasts
+// several seconds; the signal comes 2 s in.
+TEST(Interrupt, ASignalEndsTheRunCleanlyWithItsExitCode) {
+  test::TempDir dir;
+  const auto out = dir / "out";
+  const std::string command =
+      fmt::format("timeout --preserve-status -s TERM 2 {} run {}/examples/demo.toml --out {} 2>&1",
+                  GDRAG_BINARY, GDRAG_SOURCE_DIR, out.string());
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  for (std::size_t n = 0; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;)
+    output.append(buffer, n);
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << output;
+  EXPECT_THAT(output, HasSubstr("gdrag: stopped (SIGTERM): the stage in progress is lost"));
+  if (std::filesystem::exists(out))
+    for (const auto& entry : std::filesystem::directory_iterator(out))
+      EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
 }  // namespace

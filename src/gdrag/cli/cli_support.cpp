@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/core/interrupt.hpp"
 
 namespace gdrag::cli {
 
@@ -16,6 +17,12 @@ int guarded(const std::function<void()>& body) {
   } catch (const UserError& error) {
     fmt::print(stderr, "gdrag: error: {}\n", error.what());
     return 1;
+  } catch (const Interrupted& interrupted) {
+    fmt::print(stderr,
+               "gdrag: {}: the stage in progress is lost, every file written before it is whole "
+               "(a bed's prepared.gdck or relaxed.gdck starts a new run with --from)\n",
+               interrupted.what());
+    return 128 + interrupted.signal();
   } catch (const std::exception& error) {
     fmt::print(stderr, "gdrag: internal error (please report): {}\n", error.what());
     return 3;

@@ -4,12 +4,14 @@
 #include <CLI/CLI.hpp>
 
 #include "gdrag/cli/command_registry.hpp"
+#include "gdrag/core/interrupt.hpp"
 #include "gdrag/core/version.hpp"
 
 int main(int argc, char** argv) {
   // Past a file-size limit (ulimit -f, a quota) a write then fails with EFBIG, which the atomic
   // writer reports and cleans up after, instead of the signal killing gdrag mid-file.
   std::signal(SIGXFSZ, SIG_IGN);
+  gdrag::install_interrupt_handlers();
   CLI::App app{
       "gdrag: projectile impacts into granular media at any gravity.\n"
       "Simulate (DEM), process experiments (IMU, camera) and fit drag laws in one tool.",

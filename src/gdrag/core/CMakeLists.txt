@@ -1,3 +1,3 @@
 gdrag_add_part(core
-  SOURCES error.cpp
+  SOURCES error.cpp interrupt.cpp
   DEPENDS Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)

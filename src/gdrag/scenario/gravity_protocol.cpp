@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/core/interrupt.hpp"
 #include "gdrag/scenario/deposition.hpp"
 
 namespace gdrag::scenario {
@@ -170,6 +171,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
                       {"mean_z", io::Json::array()}};
   while (true) {
     engine.run(check);
+    throw_if_interrupted();
     report.steps += check;
     const double t = engine.time() - t0;
     progress.update(t, report.steps);
@@ -240,6 +242,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
   while (report.steps < total) {
     const std::uint64_t steps = std::min(check, total - report.steps);
     engine.run(steps);
+    throw_if_interrupted();
     report.steps += steps;
     const double t = engine.time() - t0;
     progress.update(t, report.steps);

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/core/interrupt.hpp"
 #include "gdrag/io/atomic_file.hpp"
 #include "gdrag/scenario/deposition.hpp"
 
@@ -188,13 +189,15 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
       out.final_speed = speed;
       out.final_depth = context.bed.surface_z - (p.position[k].z() - r);
     }
-    return stop.has_value();
+    // An interrupt ends the run between steps; the loop below then throws.
+    return stop.has_value() || interrupt_requested();
   };
   while (!stop) {
     // A run ends at each snapshot, so that the frame has the grains' whole velocities.
     const std::uint64_t steps = snapshot_every > 0 ? snapshot_every - n % snapshot_every
                                                    : std::numeric_limits<std::uint64_t>::max();
     engine.run_watching(steps, after_step);
+    throw_if_interrupted();
     if (snapshot_every > 0 && (n % snapshot_every == 0 || stop)) write_frame();
   }
   out.stage.steps = n;

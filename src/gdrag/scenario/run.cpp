@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "gdrag/core/error.hpp"
+#include "gdrag/core/interrupt.hpp"
 #include "gdrag/core/version.hpp"
 #include "gdrag/io/atomic_file.hpp"
 
@@ -85,6 +86,7 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
     // One run per frame: the engine's steps merge their kicks within a run.
     const std::uint64_t run = every > 0 ? std::min(every - s % every, steps - s) : steps - s;
     engine.run(run);
+    throw_if_interrupted();
     s += run;
     if ((every > 0 && s % every == 0) || s == steps) write_frame(particles.stream(), engine);
   }
