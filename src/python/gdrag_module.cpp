@@ -16,6 +16,7 @@
 #include "gdrag/analysis/prediction.hpp"
 #include "gdrag/analysis/trajectory_analysis.hpp"
 #include "gdrag/core/error.hpp"
+#include "gdrag/core/interrupt.hpp"
 #include "gdrag/core/version.hpp"
 #include "gdrag/imu/imu_pipeline.hpp"
 #include "gdrag/imu/metawear_file.hpp"
@@ -307,7 +308,8 @@ py::object run(const std::filesystem::path& config, const std::filesystem::path&
   std::vector<io::ConfigOverride> overrides;
   for (const std::string& text : set) overrides.push_back(io::parse_override(text));
   const io::ConfigDocument document = io::ConfigDocument::load(config, overrides);
-  py::gil_scoped_release release;  // a run takes minutes; other Python threads go on
+  py::gil_scoped_release release;            // a run takes minutes; other Python threads go on
+  const ScopedInterruptHandlers interrupts;  // Ctrl-C ends the run: KeyboardInterrupt
   if (scenario::is_impact_config(document)) {
     const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
     document.root().reject_unknown_keys();
@@ -337,6 +339,13 @@ PYBIND11_MODULE(gdrag, m) {
       "dicts with the keys of the CLI's JSON files.";
   m.attr("__version__") = std::string(kVersion);
   py::register_exception<UserError>(m, "Error", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr thrown) {
+    try {
+      if (thrown) std::rethrow_exception(thrown);
+    } catch (const Interrupted& interrupted) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, interrupted.what());
+    }
+  });
 
   m.def("read_trajectory", &read_trajectory, py::arg("path"),
         "TRAJ.csv (+ TRAJ.json) → (columns, meta): a dict of arrays named as the CSV's columns, "

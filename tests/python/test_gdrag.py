@@ -144,3 +144,22 @@ def test_the_readme_example_runs():
     finally:
         os.chdir(cwd)
     assert namespace["fit"]["cgd"] == pytest.approx(1.2, rel=0.01)
+
+
+def test_ctrl_c_ends_a_run_as_keyboard_interrupt(tmp_path):
+    import signal
+    import threading
+    # The demo's preparation lasts several seconds; SIGINT comes 1 s in, from another thread
+    # while the run holds no GIL.
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt, match="SIGINT"):
+            gdrag.run(SOURCE / "examples" / "demo.toml", out=tmp_path / "demo")
+    finally:
+        timer.cancel()
+    # Python's own handler is back, and a next run is not interrupted by the old request.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    config = tmp_path / "still.toml"
+    config.write_text((SOURCE / "tests" / "fuzz" / "corpus" / "config" / "particles.toml").read_text())
+    assert gdrag.run(config, out=tmp_path / "still")["steps"] == 100

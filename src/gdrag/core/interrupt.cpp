@@ -22,6 +22,18 @@ void install_interrupt_handlers() {
   std::signal(SIGTERM, request_interrupt);
 }
 
+ScopedInterruptHandlers::ScopedInterruptHandlers()
+    : previous_interrupt_(std::signal(SIGINT, request_interrupt)),
+      previous_terminate_(std::signal(SIGTERM, request_interrupt)) {
+  requested_signal = 0;
+}
+
+ScopedInterruptHandlers::~ScopedInterruptHandlers() {
+  std::signal(SIGINT, previous_interrupt_);
+  std::signal(SIGTERM, previous_terminate_);
+  requested_signal = 0;
+}
+
 bool interrupt_requested() {
   return requested_signal != 0;
 }

@@ -21,6 +21,19 @@ class Interrupted : public std::exception {
 };
 
 void install_interrupt_handlers();
+// For a host that runs gdrag more than once (the Python module): the handlers for the length of
+// one call, the host's own restored after it, and the flag cleared.
+class ScopedInterruptHandlers {
+ public:
+  ScopedInterruptHandlers();
+  ~ScopedInterruptHandlers();
+  ScopedInterruptHandlers(const ScopedInterruptHandlers&) = delete;
+  ScopedInterruptHandlers& operator=(const ScopedInterruptHandlers&) = delete;
+
+ private:
+  void (*previous_interrupt_)(int);
+  void (*previous_terminate_)(int);
+};
 bool interrupt_requested();
 // Throws Interrupted when a signal has asked for it.
 void throw_if_interrupted();
