@@ -16,7 +16,8 @@ Json read_json(const std::filesystem::path& file) {
   if (!in) fail("cannot open '{}': no such file or not readable", file.string());
   try {
     return Json::parse(in);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {
+    // parse_error, and out_of_range for a number too large for a double (found by fuzzing).
     fail("{}: not valid JSON ({})", file.string(), error.what());
   }
 }
