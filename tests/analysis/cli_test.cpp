@@ -1,9 +1,4 @@
 // End to end through the `gdrag` binary: fit, predict, summarize, and their bad inputs.
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
-
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -168,17 +163,12 @@ TEST(FitCommand, AWriteThatFailsNamesTheFileAndLeavesNothingBehind) {
   const auto csv = write_impact(dir);
   std::filesystem::create_directories(dir / "out");
   // A 1 KiB file-size limit (FIT.json is several KiB): the write fails part-way.
-  const std::string command = fmt::format("ulimit -f 1; {} fit {} --out {} 2>&1", GDRAG_BINARY,
-                                          csv.string(), (dir / "out" / "FIT.json").string());
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 4096> buffer{};
-  for (std::size_t n = 0; (n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0;)
-    output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed: " << output;
-  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  const auto written =
+      test::run_shell(fmt::format("ulimit -f 1; {} fit {} --out {}", GDRAG_BINARY, csv.string(),
+                                  (dir / "out" / "FIT.json").string()));
+  const std::string& output = written.output;
+  ASSERT_NE(written.exit_code, -1) << "killed: " << output;
+  EXPECT_EQ(written.exit_code, 1) << output;
   EXPECT_THAT(output, HasSubstr("writing '" + (dir / "out" / "FIT.json").string() + "' failed"));
   EXPECT_TRUE(std::filesystem::is_empty(dir / "out"));  // no FIT.json, no temporary file
 

@@ -11,18 +11,21 @@
 namespace gdrag::analysis {
 namespace {
 
-// Microgravity runs with C_gd = 1.2 and 1 g runs with C'_gd = 2.1/v0 + 1.3 (κ = 3 N/m).
-std::vector<std::filesystem::path> write_campaign(const test::TempDir& dir) {
+// One synthetic run per (g̃, v0) of P9230, with C_gd and κ as functions of them.
+template <class Cgd, class Kappa>
+std::vector<std::filesystem::path> write_runs(const test::TempDir& dir,
+                                              const std::vector<double>& gravities,
+                                              const std::vector<double>& speeds, Cgd cgd_of,
+                                              Kappa kappa_of) {
   std::vector<std::filesystem::path> runs;
   int seed = 1;
-  for (double g_tilde : {0.0, 1.0})
-    for (double v0 : {0.9, 1.3, 1.7, 2.1}) {
+  for (double g_tilde : gravities)
+    for (double v0 : speeds) {
       SyntheticImpact spec;
       spec.gravity = 9.81 * g_tilde;
       spec.v0 = v0;
-      const double cgd = g_tilde > 0 ? 2.1 / v0 + 1.3 : 1.2;
-      spec.gamma = gamma_from_cgd(cgd, spec.bulk_density, spec.diameter);
-      spec.kappa = g_tilde > 0 ? 3.0 : 0.0;
+      spec.gamma = gamma_from_cgd(cgd_of(g_tilde, v0), spec.bulk_density, spec.diameter);
+      spec.kappa = kappa_of(g_tilde);
       spec.noise = {1e-5, 0.002, 0.05};
       spec.seed = seed++;
       const auto run = dir / fmt::format("g{}_v{}", g_tilde, v0);
@@ -33,6 +36,14 @@ std::vector<std::filesystem::path> write_campaign(const test::TempDir& dir) {
       runs.push_back(run);
     }
   return runs;
+}
+
+// Microgravity runs with C_gd = 1.2 and 1 g runs with C'_gd = 2.1/v0 + 1.3 (κ = 3 N/m).
+std::vector<std::filesystem::path> write_campaign(const test::TempDir& dir) {
+  return write_runs(
+      dir, {0.0, 1.0}, {0.9, 1.3, 1.7, 2.1},
+      [](double g_tilde, double v0) { return g_tilde > 0 ? 2.1 / v0 + 1.3 : 1.2; },
+      [](double g_tilde) { return g_tilde > 0 ? 3.0 : 0.0; });
 }
 
 TEST(RunSummary, RecoversThePaperLawsFromASyntheticCampaign) {
@@ -66,24 +77,9 @@ TEST(RunSummary, RecoversThePaperLawsFromASyntheticCampaign) {
 TEST(RunSummary, TheDepthTermAcrossGravitiesIsALineThroughZero) {
   // κ = 5 g̃ N/m at g̃ = 0.166, 0.38 and 1 (three speeds each), C_gd 1.3 throughout.
   test::TempDir dir;
-  std::vector<std::filesystem::path> runs;
-  int seed = 1;
-  for (double g_tilde : {0.166, 0.38, 1.0})
-    for (double v0 : {0.9, 1.5, 2.1}) {
-      SyntheticImpact spec;
-      spec.gravity = 9.81 * g_tilde;
-      spec.v0 = v0;
-      spec.gamma = gamma_from_cgd(1.3, spec.bulk_density, spec.diameter);
-      spec.kappa = 5.0 * g_tilde;
-      spec.noise = {1e-5, 0.002, 0.05};
-      spec.seed = seed++;
-      const auto run = dir / fmt::format("g{}_v{}", g_tilde, v0);
-      std::filesystem::create_directories(run);
-      io::write_trajectory(run / "trajectory.csv", synthesize_drag_trajectory(spec));
-      test::write_text(run / "run.json",
-                       fmt::format(R"({{"g_tilde": {}, "material": "P9230"}})", g_tilde));
-      runs.push_back(run);
-    }
+  const auto runs = write_runs(
+      dir, {0.166, 0.38, 1.0}, {0.9, 1.5, 2.1}, [](double, double) { return 1.3; },
+      [](double g_tilde) { return 5.0 * g_tilde; });
   SummaryOptions options;
   options.figures = io::gnuplot_available();
   const Summary s = summarize_runs(runs, options, dir / "out");

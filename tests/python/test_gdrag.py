@@ -106,25 +106,8 @@ def test_snapshot_and_fields(tmp_path):
 
 
 def test_run_returns_the_summary(tmp_path):
-    config = tmp_path / "two.toml"
-    config.write_text("""
-[simulation]
-dt = 1e-6
-duration = 1e-4
-[gravity]
-vector = [0, 0, -9.81]
-[[materials]]
-name = "m"
-density = 1000
-youngs_modulus = 1e7
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.5
-[[particles]]
-radius = 0.001
-position = [0, 0, 0.01]
-material = "m"
-""")
+    # One particle falling onto a plane for 100 steps (a seed of the config fuzz target).
+    config = SOURCE / "tests" / "fuzz" / "corpus" / "config" / "particles.toml"
     summary = gdrag.run(config, out=tmp_path / "out", threads=1)
     assert summary["steps"] == 100
     assert (tmp_path / "out" / "particles.csv").exists()
@@ -160,6 +143,5 @@ def test_ctrl_c_ends_a_run_as_keyboard_interrupt(tmp_path):
         timer.cancel()
     # Python's own handler is back, and a next run is not interrupted by the old request.
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
-    config = tmp_path / "still.toml"
-    config.write_text((SOURCE / "tests" / "fuzz" / "corpus" / "config" / "particles.toml").read_text())
+    config = SOURCE / "tests" / "fuzz" / "corpus" / "config" / "particles.toml"
     assert gdrag.run(config, out=tmp_path / "still")["steps"] == 100

@@ -1,8 +1,5 @@
 // Config errors name their key; the CLI runs an impact end to end (`gdrag run`, `gdrag bench`).
-#include <sys/wait.h>
-
 #include <csignal>
-#include <cstdio>
 #include <filesystem>
 
 #include <gmock/gmock.h>
@@ -175,18 +172,12 @@ namespace {
 TEST(Interrupt, ASignalEndsTheRunCleanlyWithItsExitCode) {
   test::TempDir dir;
   const auto out = dir / "out";
-  const std::string command =
-      fmt::format("timeout --preserve-status -s TERM 2 {} run {}/examples/demo.toml --out {} 2>&1",
-                  GDRAG_BINARY, GDRAG_SOURCE_DIR, out.string());
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buffer[4096];
-  for (std::size_t n = 0; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;)
-    output.append(buffer, n);
-  const int status = pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status)) << output;
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << output;
+  const auto stopped = test::run_shell(
+      fmt::format("timeout --preserve-status -s TERM 2 {} run {}/examples/demo.toml --out {}",
+                  GDRAG_BINARY, GDRAG_SOURCE_DIR, out.string()));
+  const std::string& output = stopped.output;
+  ASSERT_NE(stopped.exit_code, -1) << output;
+  EXPECT_EQ(stopped.exit_code, 128 + SIGTERM) << output;
   EXPECT_THAT(output, HasSubstr("gdrag: stopped (SIGTERM): the stage in progress is lost"));
   if (std::filesystem::exists(out))
     for (const auto& entry : std::filesystem::directory_iterator(out))

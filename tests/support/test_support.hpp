@@ -62,11 +62,11 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs `gdrag ARGS` (the binary of this build) through the shell.
-inline CommandResult run_gdrag(const std::string& args) {
-  const std::string command = std::string(GDRAG_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line; its stdout and stderr together. exit_code is -1 when a signal
+// ended it.
+inline CommandResult run_shell(const std::string& command) {
   CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   if (pipe == nullptr) return result;
   std::array<char, 4096> buffer{};
   std::size_t n = 0;
@@ -75,6 +75,11 @@ inline CommandResult run_gdrag(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// Runs `gdrag ARGS` (the binary of this build) through the shell.
+inline CommandResult run_gdrag(const std::string& args) {
+  return run_shell(std::string(GDRAG_BINARY) + " " + args);
 }
 
 inline std::filesystem::path source_dir() {
