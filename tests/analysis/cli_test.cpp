@@ -178,7 +178,7 @@ TEST(FitCommand, AWriteThatFailsNamesTheFileAndLeavesNothingBehind) {
       fmt::format("fit {} --out {}", csv.string(), (dir / "plain" / "FIT.json").string()));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("cannot write '" + (dir / "plain" / "FIT.json").string() +
-                                  "': the folder is missing or not writable"));
+                                  "': Not a directory"));
 }
 
 TEST(SummarizeCommand, RejectsAFolderWithoutATrajectory) {

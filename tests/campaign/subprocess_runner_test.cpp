@@ -79,6 +79,26 @@ TEST(SubprocessRunner, ResumesARunThatLeftAnImpactCheckpoint) {
   EXPECT_THAT(test::read_text(run.dir / "run.log"), HasSubstr("working on run"));
 }
 
+// A preparation stopped while settling left stage.gdck: the campaign continues it with
+// --resume (and its log goes on).
+TEST(SubprocessRunner, ResumesAPreparationThatLeftAStageCheckpoint) {
+  test::TempDir dir;
+  const CampaignSpec spec = test_support::write_campaign(dir);
+  const CampaignPlan plan = plan_campaign(spec, 1, 2);
+  const BedJob& bed = plan.beds[0];
+  EXPECT_EQ(prepare_arguments(bed), bed.arguments);
+  std::filesystem::create_directories(bed.dir);
+  test::write_text(bed.dir / "prepare.log", "settle  40%\n");
+  test::write_text(bed.dir / "stage.gdck", "checkpoint");
+  std::vector<std::string> resumed = bed.arguments;
+  resumed.push_back("--resume");
+  EXPECT_EQ(prepare_arguments(bed), resumed);
+  SubprocessRunner runner(write_script(dir, kFakeGdrag));
+  runner.prepare_bed(bed);
+  EXPECT_THAT(test::read_text(bed.dir / "prepare.log"), HasSubstr("settle  40%"));
+  EXPECT_THAT(test::read_text(bed.dir / "prepare.log"), HasSubstr("working on prepare"));
+}
+
 TEST(SubprocessRunner, AFailingJobSaysHowAndWhereToLook) {
   test::TempDir dir;
   const CampaignSpec spec = test_support::write_campaign(dir);

@@ -179,7 +179,7 @@ PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesyste
   for (const BedJob& bed : plan.beds) {
     if (is_prepared(bed)) continue;
     write_bed_settings(bed);
-    pending.lines.push_back(command_line(exe, bed.arguments));
+    pending.lines.push_back(command_line(exe, prepare_arguments(bed)));
     ++pending.beds_missing;
   }
   return pending;

@@ -131,12 +131,29 @@ bool is_finished(const RunJob& run) {
   }
 }
 
-std::vector<std::string> run_arguments(const RunJob& run) {
-  std::vector<std::string> arguments = run.arguments;
-  if (std::filesystem::is_regular_file(run.dir / "impact.gdck") ||
-      std::filesystem::is_regular_file(run.dir / "impact.previous.gdck"))
-    arguments.push_back("--resume");
+namespace {
+
+// `arguments` and --resume when `dir` holds one of the files an interrupted command left.
+std::vector<std::string> resuming_when_left(std::vector<std::string> arguments,
+                                            const std::filesystem::path& dir,
+                                            std::initializer_list<const char*> left) {
+  for (const char* name : left)
+    if (std::filesystem::is_regular_file(dir / name)) {
+      arguments.push_back("--resume");
+      break;
+    }
   return arguments;
+}
+
+}  // namespace
+
+std::vector<std::string> run_arguments(const RunJob& run) {
+  return resuming_when_left(run.arguments, run.dir, {"impact.gdck", "impact.previous.gdck"});
+}
+
+std::vector<std::string> prepare_arguments(const BedJob& bed) {
+  return resuming_when_left(bed.arguments, bed.dir,
+                            {"stage.gdck", "stage.previous.gdck", "prepared.gdck"});
 }
 
 void check_settings(const std::filesystem::path& file, const io::Json& expected) {

@@ -58,6 +58,9 @@ bool is_finished(const RunJob& run);
 // The command's arguments for a run: with --resume when an interrupted run left an impact
 // checkpoint in its folder (gdrag run --resume then continues it to the same outputs).
 std::vector<std::string> run_arguments(const RunJob& run);
+// The same for a bed: with --resume when an interrupted preparation left a stage checkpoint or
+// its settled bed (prepared.gdck) in its folder.
+std::vector<std::string> prepare_arguments(const BedJob& bed);
 
 // UserError when the folder holds a bed or run made with other settings (a changed campaign
 // file): mixing them would be silent nonsense.

@@ -48,7 +48,10 @@ SubprocessRunner::SubprocessRunner(std::filesystem::path executable)
     : executable_(std::move(executable)) {}
 
 void SubprocessRunner::prepare_bed(const BedJob& bed) {
-  execute(bed.arguments, bed.dir / "prepare.log", "bed " + bed.name);
+  const std::vector<std::string> arguments = prepare_arguments(bed);
+  // A resumed preparation's log goes on after the interrupted one's.
+  const bool resuming = arguments.size() > bed.arguments.size();
+  execute(arguments, bed.dir / "prepare.log", "bed " + bed.name, resuming);
 }
 
 void SubprocessRunner::run_impact(const RunJob& run) {

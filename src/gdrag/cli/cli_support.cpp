@@ -19,9 +19,9 @@ int guarded(const std::function<void()>& body) {
     return 1;
   } catch (const Interrupted& interrupted) {
     fmt::print(stderr,
-               "gdrag: {}: every file written is whole; an impact run goes on from its last "
-               "checkpoint with the same command and --resume (an impact stage from the moment "
-               "it stopped, a bed stage from its start)\n",
+               "gdrag: {}: every file written is whole; `gdrag run` and `gdrag prepare` go on "
+               "from the checkpoint just written with the same command and --resume, "
+               "`gdrag campaign` with the same command\n",
                interrupted.what());
     return 128 + interrupted.signal();
   } catch (const std::exception& error) {

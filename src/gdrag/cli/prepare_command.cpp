@@ -16,6 +16,7 @@ void add_prepare_command(CLI::App& app) {
     int threads = 0;
     std::vector<std::string> overrides;
     bool quiet = false;
+    bool resume = false;
   };
   auto args = std::make_shared<Arguments>();
   command->add_option("config", args->config, "The impact config (TOML)")->required();
@@ -24,13 +25,18 @@ void add_prepare_command(CLI::App& app) {
   command->add_option("--threads", args->threads, "OpenMP threads (default: all cores)");
   add_override_option(*command, args->overrides);
   command->add_flag("--quiet", args->quiet, "No progress bar on stderr");
+  command->add_flag("--resume", args->resume,
+                    "Continue the interrupted preparation in --out from its newest checkpoint "
+                    "(same config; the threads may differ)");
   set_action(*command, [args] {
     const io::ConfigDocument document = load_config(args->config, args->overrides);
     if (!scenario::is_impact_config(document))
       fail("{}: not an impact config (it has no [container], [bed] to prepare or [projectile])",
            args->config);
-    run_impact_and_report(document, impact_options(args->out_dir, args->threads, "", args->quiet),
-                          ImpactStages::bed_only);
+    scenario::ImpactRunOptions options =
+        impact_options(args->out_dir, args->threads, "", args->quiet);
+    options.resume = args->resume;
+    run_impact_and_report(document, options, ImpactStages::bed_only);
   });
 }
 

@@ -26,7 +26,9 @@ struct RunArguments {
 void run_plain(const io::ConfigDocument& document, const RunArguments& args) {
   const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
   document.root().reject_unknown_keys();
-  const scenario::RunResult result = scenario::run_simulation(spec, args.run);
+  scenario::RunOptions options = args.run;
+  options.resume = args.resume;
+  const scenario::RunResult result = scenario::run_simulation(spec, options);
   fmt::print(
       "gdrag run: {} particles, {} walls, dt = {:.4g} s ({:.3g} of the Rayleigh time), {} "
       "steps\n",
@@ -53,8 +55,8 @@ void add_run_command(CLI::App& app) {
   add_override_option(*command, args->overrides);
   command->add_flag("--quiet", args->quiet, "No progress bar on stderr");
   command->add_flag("--resume", args->resume,
-                    "Impact configs: continue the interrupted run in --out from its newest "
-                    "checkpoint (same config and --from; the threads may differ)");
+                    "Continue the interrupted run in --out from its newest checkpoint (same "
+                    "config and --from; the threads may differ)");
   set_action(*command, [args] {
     const io::ConfigDocument document = load_config(args->config, args->overrides);
     if (scenario::is_impact_config(document)) {
@@ -63,9 +65,6 @@ void add_run_command(CLI::App& app) {
       options.resume = args->resume;
       run_impact_and_report(document, options, ImpactStages::all);
     } else {
-      if (args->resume)
-        fail("--resume: '{}' is not an impact config; plain runs are not checkpointed",
-             args->config);
       if (!args->from.empty())
         fail(
             "--from: '{}' is not an impact config ([container], [bed] count, fill_height or "

@@ -3,7 +3,10 @@
 #include <array>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
+
+#include <fmt/format.h>
 
 #include "gdrag/core/bytes.hpp"
 #include "gdrag/core/error.hpp"
@@ -64,6 +67,60 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   } catch (const UserError& e) {
     fail("{}: {}", file.string(), e.what());
   }
+}
+
+std::optional<Checkpoint> RotatingCheckpoint::read() const {
+  std::optional<std::string> damaged;
+  for (const std::filesystem::path& file : {newest(), previous()}) {
+    if (!std::filesystem::exists(file)) continue;
+    try {
+      Checkpoint c = read_checkpoint(file);
+      if (damaged) fmt::print(stderr, "gdrag: {}; resuming from {}\n", *damaged, file.string());
+      return c;
+    } catch (const UserError& e) {
+      damaged = e.what();
+    }
+  }
+  if (damaged) fail("{} (and the checkpoint before it does not read either)", *damaged);
+  return std::nullopt;
+}
+
+void RotatingCheckpoint::write(const io::Json& state, const dem::Engine& engine) const {
+  std::filesystem::path next = newest();
+  next += ".next";
+  write_checkpoint(next, state, engine);
+  std::error_code error;
+  if (std::filesystem::exists(newest())) std::filesystem::rename(newest(), previous(), error);
+  if (!error) std::filesystem::rename(next, newest(), error);
+  if (error) fail("cannot move the checkpoint '{}' into place: {}", next.string(), error.message());
+}
+
+void RotatingCheckpoint::remove() const {
+  std::error_code ignored;
+  for (const std::filesystem::path& file : {newest(), previous()})
+    std::filesystem::remove(file, ignored);
+}
+
+void check_same_config(const std::map<std::string, std::string>& then,
+                       const std::map<std::string, std::string>& now,
+                       const std::filesystem::path& file) {
+  if (then.empty())
+    fail("{}: the checkpoint does not record its run's config; --resume needs one that does",
+         file.string());
+  auto paces_only = [](const std::string& key) { return key == "output.checkpoint_interval"; };
+  auto value_in = [](const std::map<std::string, std::string>& values, const std::string& key) {
+    const auto it = values.find(key);
+    return it == values.end() ? std::string("(absent)") : it->second;
+  };
+  std::set<std::string> keys;
+  for (const auto& [key, value] : then) keys.insert(key);
+  for (const auto& [key, value] : now) keys.insert(key);
+  for (const std::string& key : keys)
+    if (!paces_only(key) && value_in(then, key) != value_in(now, key))
+      fail(
+          "{}: the run was made with {} = {}, the config now has {}; --resume continues only the "
+          "same config (use another --out for a new run)",
+          file.string(), key, value_in(then, key), value_in(now, key));
 }
 
 }  // namespace gdrag::scenario

@@ -105,67 +105,12 @@ std::filesystem::path checkpoint_source(const ImpactSpec& spec,
   return {};
 }
 
-// A resumed run must be the interrupted one: the same config, but for what only paces it.
-void check_same_config(const std::map<std::string, std::string>& then, const ImpactSpec& spec,
-                       const std::filesystem::path& file) {
-  if (then.empty())
-    fail("{}: the checkpoint does not record its run's config; --resume needs one that does",
-         file.string());
-  const std::map<std::string, std::string>& now = spec.simulation.config_values;
-  auto paces_only = [](const std::string& key) { return key == "output.checkpoint_interval"; };
-  auto value_in = [](const std::map<std::string, std::string>& values, const std::string& key) {
-    const auto it = values.find(key);
-    return it == values.end() ? std::string("(absent)") : it->second;
-  };
-  std::set<std::string> keys;
-  for (const auto& [key, value] : then) keys.insert(key);
-  for (const auto& [key, value] : now) keys.insert(key);
-  for (const std::string& key : keys)
-    if (!paces_only(key) && value_in(then, key) != value_in(now, key))
-      fail(
-          "{}: the run was made with {} = {}, the config now has {}; --resume continues only the "
-          "same config (use another --out for a new run)",
-          file.string(), key, value_in(then, key), value_in(now, key));
+const RotatingCheckpoint impact_checkpoints(const std::filesystem::path& dir) {
+  return {dir, "impact"};
 }
-
-const char* const kImpactCheckpoint = "impact.gdck";
-const char* const kPreviousImpactCheckpoint = "impact.previous.gdck";
-const char* const kStageCheckpoint = "stage.gdck";  // inside a bed stage
-const char* const kPreviousStageCheckpoint = "stage.previous.gdck";
-
-// The newest of two rotating checkpoints in `dir` that reads, with a message when the newest
-// was damaged and the one before is used.
-std::optional<Checkpoint> read_rotating_checkpoint(const std::filesystem::path& dir,
-                                                   const char* newest, const char* previous) {
-  std::optional<std::string> damaged;
-  for (const char* name : {newest, previous}) {
-    const std::filesystem::path file = dir / name;
-    if (!std::filesystem::exists(file)) continue;
-    try {
-      Checkpoint c = read_checkpoint(file);
-      if (damaged) fmt::print(stderr, "gdrag: {}; resuming from {}\n", *damaged, file.string());
-      return c;
-    } catch (const UserError& e) {
-      damaged = e.what();
-    }
-  }
-  if (damaged) fail("{} (and the checkpoint before it does not read either)", *damaged);
-  return std::nullopt;
-}
-
-// Writes `newest` whole before the one it replaces becomes `previous`.
-void write_rotating_checkpoint(const std::filesystem::path& dir, const char* newest,
-                               const char* previous, const io::Json& state,
-                               const dem::Engine& engine) {
-  const std::filesystem::path next = dir / (std::string(newest) + ".next");
-  write_checkpoint(next, state, engine);
-  if (std::filesystem::exists(dir / newest)) std::filesystem::rename(dir / newest, dir / previous);
-  std::filesystem::rename(next, dir / newest);
-}
-
-void remove_rotating_checkpoint(const std::filesystem::path& dir, const char* newest,
-                                const char* previous) {
-  for (const char* name : {newest, previous}) std::filesystem::remove(dir / name);
+// Inside a bed stage (settling or relaxation).
+const RotatingCheckpoint stage_checkpoints_in(const std::filesystem::path& dir) {
+  return {dir, "stage"};
 }
 
 // Brings a bed to the relaxed stage at the impact's gravity: loads or builds it, settles,
@@ -188,13 +133,13 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
   io::Json stage_extra = io::Json::object();  // details of its report known before it began
   if (resume) {
     const bool built_here = source.empty();
-    if (std::optional<Checkpoint> c =
-            read_rotating_checkpoint(out_dir, kStageCheckpoint, kPreviousStageCheckpoint)) {
-      const std::filesystem::path file = out_dir / kStageCheckpoint;
+    if (std::optional<Checkpoint> c = stage_checkpoints_in(out_dir).read()) {
+      const std::filesystem::path file = stage_checkpoints_in(out_dir).newest();
       try {
         const io::Json& state = c->state;
         if (state.at("format") != "gdrag stage") fail("{}: not a stage checkpoint", file.string());
-        check_same_config(state.at("config").get<std::map<std::string, std::string>>(), spec, file);
+        check_same_config(state.at("config").get<std::map<std::string, std::string>>(),
+                          spec.simulation.config_values, file);
         bed.emplace(bed_from_state(state.at("bed"), std::move(c->engine), file));
         impact_dt = state.at("impact_dt").get<double>();
         for (const io::Json& done : state.at("stages_done"))
@@ -217,18 +162,18 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
       if (left) {
         bed.emplace(bed_from_checkpoint(*left));
         check_compatible(*bed, spec, *left);
-        check_same_config(bed->config_values, spec, *left);
+        check_same_config(bed->config_values, spec.simulation.config_values, *left);
         const std::size_t done = (built_here ? 1 : 0) + (bed->stage == BedStage::relaxed ? 1 : 0);
         if (done > bed->history.size()) fail("{}: its stage history is incomplete", left->string());
         for (std::size_t k = bed->history.size() - done; k < bed->history.size(); ++k)
           stages.push_back(stage_from_json(bed->history[k]));
         if (built_here) checkpoints.push_back(out_dir / "prepared.gdck");
         if (bed->stage == BedStage::relaxed) checkpoints.push_back(out_dir / "relaxed.gdck");
-      } else if (!std::filesystem::exists(out_dir / kImpactCheckpoint)) {
+      } else if (!std::filesystem::exists(impact_checkpoints(out_dir).newest())) {
         fail(
             "--resume: {} holds no checkpoint of this run to continue from (stage.gdck, "
-            "prepared.gdck, relaxed.gdck or {}); run it without --resume",
-            out_dir.string(), kImpactCheckpoint);
+            "prepared.gdck, relaxed.gdck or impact.gdck); run it without --resume",
+            out_dir.string());
       }
     }
   }
@@ -245,16 +190,15 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
       io::Json done = io::Json::array(), names = io::Json::array();
       for (const StageReport& r : stages) done.push_back(stage_json(r));
       for (const auto& file : checkpoints) names.push_back(file.filename().string());
-      write_rotating_checkpoint(out_dir, kStageCheckpoint, kPreviousStageCheckpoint,
-                                {{"format", "gdrag stage"},
-                                 {"config", spec.simulation.config_values},
-                                 {"bed", bed->state()},
-                                 {"impact_dt", impact_dt},
-                                 {"stages_done", done},
-                                 {"checkpoints", names},
-                                 {"extra", extra},
-                                 {"loop", loop}},
-                                engine);
+      stage_checkpoints_in(out_dir).write({{"format", "gdrag stage"},
+                                           {"config", spec.simulation.config_values},
+                                           {"bed", bed->state()},
+                                           {"impact_dt", impact_dt},
+                                           {"stages_done", done},
+                                           {"checkpoints", names},
+                                           {"extra", extra},
+                                           {"loop", loop}},
+                                          engine);
     };
     return c;
   };
@@ -285,7 +229,7 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
     if (!out_dir.empty()) {
       checkpoints.push_back(out_dir / "prepared.gdck");
       write_checkpoint(checkpoints.back(), bed->state(), bed->engine);
-      remove_rotating_checkpoint(out_dir, kStageCheckpoint, kPreviousStageCheckpoint);
+      stage_checkpoints_in(out_dir).remove();
     }
   }
   const Vec3 gravity = spec.simulation.engine.gravity;
@@ -310,7 +254,7 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
   if (!out_dir.empty()) {
     checkpoints.push_back(out_dir / "relaxed.gdck");
     write_checkpoint(checkpoints.back(), bed->state(), bed->engine);
-    remove_rotating_checkpoint(out_dir, kStageCheckpoint, kPreviousStageCheckpoint);
+    stage_checkpoints_in(out_dir).remove();
   }
   return std::move(*bed);
 }
@@ -335,14 +279,13 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
   // On --resume, an impact checkpoint of the run continues its impact stage.
   std::optional<ImpactProgress> resumed;
   if (options.resume && spec.projectile) {
-    if (std::optional<Checkpoint> c = read_rotating_checkpoint(options.out_dir, kImpactCheckpoint,
-                                                               kPreviousImpactCheckpoint)) {
-      const std::filesystem::path file = options.out_dir / kImpactCheckpoint;
+    if (std::optional<Checkpoint> c = impact_checkpoints(options.out_dir).read()) {
+      const std::filesystem::path file = impact_checkpoints(options.out_dir).newest();
       try {
         if (c->state.at("format") != "gdrag impact")
           fail("{}: not an impact checkpoint", file.string());
-        check_same_config(c->state.at("config").get<std::map<std::string, std::string>>(), spec,
-                          file);
+        check_same_config(c->state.at("config").get<std::map<std::string, std::string>>(),
+                          spec.simulation.config_values, file);
         resumed = ImpactProgress::from_json(c->state.at("impact"));
       } catch (const io::Json::exception& e) {
         fail("{}: the checkpoint's scenario state is incomplete ({})", file.string(), e.what());
@@ -362,11 +305,11 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
     ImpactContext context{spec, bed.region, result.bed, options.out_dir};
     // The newest checkpoint is written whole before the one before it gives way.
     auto write_impact_checkpoint = [&](const dem::Engine& engine, const ImpactProgress& now) {
-      write_rotating_checkpoint(options.out_dir, kImpactCheckpoint, kPreviousImpactCheckpoint,
-                                {{"format", "gdrag impact"},
-                                 {"config", spec.simulation.config_values},
-                                 {"impact", now.to_json()}},
-                                engine);
+      impact_checkpoints(options.out_dir)
+          .write({{"format", "gdrag impact"},
+                  {"config", spec.simulation.config_values},
+                  {"impact", now.to_json()}},
+                 engine);
     };
     ImpactOutcome& impact = result.impact.emplace(run_impact_stage(
         bed.engine, context, progress, resumed ? &*resumed : nullptr, write_impact_checkpoint));
@@ -374,7 +317,7 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
     io::write_trajectory(options.out_dir / "trajectory.csv", impact.trajectory);
     if (!impact.snapshots.empty()) io::write_pvd(options.out_dir / "impact.pvd", impact.snapshots);
     // The run is complete: its impact checkpoints have served.
-    remove_rotating_checkpoint(options.out_dir, kImpactCheckpoint, kPreviousImpactCheckpoint);
+    impact_checkpoints(options.out_dir).remove();
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
 

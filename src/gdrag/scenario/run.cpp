@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <optional>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/core/interrupt.hpp"
 #include "gdrag/core/version.hpp"
 #include "gdrag/io/atomic_file.hpp"
+#include "gdrag/scenario/checkpoint.hpp"
 
 namespace gdrag::scenario {
 namespace {
@@ -72,26 +75,85 @@ BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, st
 }
 
 RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) {
+  using Clock = std::chrono::steady_clock;
   const int threads = use_threads(options.threads);
   io::ensure_directory(options.out_dir);
-  dem::Engine engine = make_engine(spec);
+  const RotatingCheckpoint checkpoints(options.out_dir, "run");
   const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration / spec.engine.dt));
   const std::uint64_t every = spec.output.particles_every;
 
-  io::AtomicOutputFile particles(options.out_dir / "particles.csv");
-  particles.stream() << kParticleColumns << '\n';
-  write_frame(particles.stream(), engine);
-  const auto start = std::chrono::steady_clock::now();
-  for (std::uint64_t s = 0; s < steps;) {
-    // One run per frame: the engine's steps merge their kicks within a run.
-    const std::uint64_t run = every > 0 ? std::min(every - s % every, steps - s) : steps - s;
-    engine.run(run);
-    throw_if_interrupted();
-    s += run;
-    if ((every > 0 && s % every == 0) || s == steps) write_frame(particles.stream(), engine);
+  // A resume goes on from the newest checkpoint: the engine, the steps done, the length of
+  // particles.csv.partial then and the wall time spent so far.
+  std::optional<Checkpoint> resumed;
+  std::uint64_t s = 0;
+  std::optional<std::uintmax_t> particles_bytes;
+  double wall_before = 0.0;
+  if (options.resume) {
+    resumed = checkpoints.read();
+    if (!resumed)
+      fail(
+          "--resume: {} holds no checkpoint of this run to continue from (run.gdck); run it "
+          "without --resume",
+          options.out_dir.string());
+    const std::filesystem::path file = checkpoints.newest();
+    try {
+      const io::Json& state = resumed->state;
+      if (state.at("format") != "gdrag run")
+        fail("{}: not a plain run's checkpoint", file.string());
+      check_same_config(state.at("config").get<std::map<std::string, std::string>>(),
+                        spec.config_values, file);
+      s = state.at("steps").get<std::uint64_t>();
+      particles_bytes = state.at("particles_bytes").get<std::uintmax_t>();
+      wall_before = state.at("wall_time").get<double>();
+    } catch (const io::Json::exception& e) {
+      fail("{}: the checkpoint's run state is incomplete ({})", file.string(), e.what());
+    }
+    if (s > steps) fail("{}: the checkpoint is past the run's end", file.string());
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  dem::Engine engine = resumed ? std::move(resumed->engine) : make_engine(spec);
+  resumed.reset();
+
+  io::ResumableOutputFile particles(options.out_dir / "particles.csv", particles_bytes);
+  if (!particles_bytes) {
+    particles.stream() << kParticleColumns << '\n';
+    write_frame(particles.stream(), engine);
+  }
+  const auto start = Clock::now();
+  auto wall_now = [&] {
+    return wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  const bool periodic = spec.output.checkpoint_interval > 0;
+  auto last_checkpoint = Clock::now();
+  // The frames so far reach the disk before the checkpoint that counts them.
+  auto write_run_checkpoint = [&] {
+    const std::uintmax_t bytes = particles.sync();
+    checkpoints.write({{"format", "gdrag run"},
+                       {"config", spec.config_values},
+                       {"steps", s},
+                       {"particles_bytes", bytes},
+                       {"wall_time", wall_now()}},
+                      engine);
+    last_checkpoint = Clock::now();
+  };
+  while (s < steps) {
+    // A run ends at each frame (the engine merges its steps' kicks within a run), at a due
+    // checkpoint and at a signal; where a run ends changes no result.
+    const std::uint64_t chunk = every > 0 ? std::min(every - s % every, steps - s) : steps - s;
+    bool checkpoint_due = false;
+    std::uint64_t n = 0;
+    s += engine.run_watching(chunk, [&] {
+      if (periodic && (++n & 63) == 0 &&
+          std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+              spec.output.checkpoint_interval)
+        checkpoint_due = true;
+      return checkpoint_due || interrupt_requested();
+    });
+    if ((every > 0 && s % every == 0) || s == steps) write_frame(particles.stream(), engine);
+    if (s == steps) break;  // complete: a late signal changes nothing
+    if (checkpoint_due || interrupt_requested()) write_run_checkpoint();
+    throw_if_interrupted();
+  }
+  const double wall = wall_now();
   particles.commit();
 
   RunResult result;
@@ -115,6 +177,7 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
                             {"contacts_at_end", engine.contact_count()},
                             {"kinetic_energy_at_end", energy.translational + energy.rotational}};
   io::write_json(options.out_dir / "summary.json", result.summary);
+  checkpoints.remove();  // the run is complete: its checkpoints have served
   return result;
 }
 

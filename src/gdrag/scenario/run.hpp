@@ -1,6 +1,9 @@
 #pragma once
 // `gdrag run`: advances a SimulationSpec for its duration and writes DIR/particles.csv and
-// DIR/summary.json.
+// DIR/summary.json. While it runs, the frames grow in DIR/particles.csv.partial and a checkpoint
+// (DIR/run.gdck, the one before as run.previous.gdck) is written every
+// output.checkpoint_interval wall seconds and at SIGINT/SIGTERM; a resumed run continues from
+// the newest to the outputs the run would have given unstopped.
 #include <cstdint>
 #include <filesystem>
 
@@ -12,7 +15,8 @@ namespace gdrag::scenario {
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  int threads = 0;  // 0: OpenMP's default
+  int threads = 0;      // 0: OpenMP's default
+  bool resume = false;  // go on from the checkpoint in out_dir
 };
 
 struct RunResult {

@@ -356,6 +356,13 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
     if (every < 0)
       output->fail_at("particles_every", "must be >= 0 (0: first and last frame only)");
     spec.output.particles_every = static_cast<std::uint64_t>(every);
+    const double interval =
+        output->number_or("checkpoint_interval", spec.output.checkpoint_interval);
+    if (!(interval >= 0))
+      output->fail_at(
+          "checkpoint_interval",
+          fmt::format("must be >= 0 wall seconds (0: no checkpoints; got {})", interval));
+    spec.output.checkpoint_interval = interval;
   }
   return spec;
 }

@@ -20,6 +20,9 @@ inline constexpr double kStableFraction = 0.5;
 
 struct OutputSpec {
   std::uint64_t particles_every = 0;  // steps between particle frames; 0: first and last only
+  // Wall seconds between the run's checkpoints (run.gdck); 0: none. 600 is assumed: at most ten
+  // minutes lost to a stop, for a checkpoint that costs well under a second.
+  double checkpoint_interval = 600.0;
 };
 
 struct SimulationSpec {
