@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything gdrag needs to build, test and plot, from Debian 12's packages.
-# `--peers` also installs LIGGGHTS and LAMMPS for the side-by-side benchmark (bench/peers).
+# `--peers` also installs LIGGGHTS and LAMMPS for the side-by-side benchmark (bench/peers);
+# `--sanitizers` clang, its sanitizer runtimes, libFuzzer and OpenMP for scripts/sanitize.sh
+# (the asan and fuzz presets).
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
@@ -8,7 +10,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libopencv-dev gnuplot-nox
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
-if [[ "${1:-}" == "--peers" ]]; then packages+=(liggghts lammps openmpi-bin hyperfine); fi
+for option in "$@"; do
+  case $option in
+    --peers) packages+=(liggghts lammps openmpi-bin hyperfine) ;;
+    --sanitizers) packages+=(clang libclang-rt-14-dev libfuzzer-14-dev libomp-dev) ;;
+    *) echo "install-deps.sh: unknown option '$option' (--peers, --sanitizers)" >&2; exit 2 ;;
+  esac
+done
 sudo_cmd=()
 if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
 missing=()

@@ -96,7 +96,9 @@ TEST(RunSummary, TheDepthTermAcrossGravitiesIsALineThroughZero) {
     // κ/(ρ_b g A) with ρ_b 30 kg/m³ and A = π (0.016 m)²: the same at every gravity.
     EXPECT_NEAR(g.kappa_scaled->mean, 5.0 / (30.0 * 9.81 * 8.0425e-4), 0.05) << g.g_tilde;
   }
-  if (options.figures) EXPECT_TRUE(std::filesystem::exists(dir / "out" / "fig6_kappa.png"));
+  if (options.figures) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "fig6_kappa.png"));
+  }
 }
 
 TEST(RunSummary, AFailedRunIsReportedNotFatal) {

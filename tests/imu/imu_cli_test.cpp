@@ -34,7 +34,9 @@ TEST(ImuCommands, SynthImuThenImuThenAlign) {
   }
   EXPECT_THAT(read_text(dir / "imu/samples.csv"),
               ::testing::StartsWith("time,ax,ay,az,wx,wy,wz,bridged\n"));
-  if (io::gnuplot_available()) EXPECT_TRUE(std::filesystem::exists(dir / "imu/samples.png"));
+  if (io::gnuplot_available()) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "imu/samples.png"));
+  }
   const io::Trajectory t = io::read_trajectory(dir / "imu/trajectory.csv");
   EXPECT_EQ(*t.meta.mass, 0.01572);
   EXPECT_EQ(t.meta.extra["accelerometer_file"], "../raw/accelerometer.csv");  // from DIR
@@ -79,7 +81,9 @@ TEST(ImuCommands, ARecordWithoutADropStillGivesItsSamples) {
   EXPECT_EQ(std::count(samples.begin(), samples.end(), '\n'), 3201);  // header and every sample
   EXPECT_THAT(samples, HasSubstr("\n0,0,0,9.80665,0,0,0,0\n"));
   EXPECT_FALSE(std::filesystem::exists(dir / "imu/trajectory.csv"));
-  if (io::gnuplot_available()) EXPECT_TRUE(std::filesystem::exists(dir / "imu/samples.png"));
+  if (io::gnuplot_available()) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "imu/samples.png"));
+  }
 }
 
 TEST(ImuCommands, SwappedFilesFailClearly) {
