@@ -35,12 +35,13 @@ io::ConfigDocument load_config(const std::string& file, const std::vector<std::s
 }
 
 scenario::ImpactRunOptions impact_options(const std::filesystem::path& out_dir, int threads,
-                                          const std::string& from, bool quiet) {
+                                          const std::string& from, bool quiet, bool resume) {
   scenario::ImpactRunOptions options;
   options.out_dir = out_dir;
   options.threads = threads;
   if (!from.empty()) options.from_checkpoint = from;
   options.progress = quiet ? scenario::Progress::Mode::off : scenario::Progress::detect();
+  options.resume = resume;
   return options;
 }
 

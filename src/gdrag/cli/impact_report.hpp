@@ -18,7 +18,7 @@ void add_override_option(CLI::App& command, std::vector<std::string>& overrides)
 io::ConfigDocument load_config(const std::string& file, const std::vector<std::string>& overrides);
 
 scenario::ImpactRunOptions impact_options(const std::filesystem::path& out_dir, int threads,
-                                          const std::string& from, bool quiet);
+                                          const std::string& from, bool quiet, bool resume = false);
 
 enum class ImpactStages { all, bed_only };
 // Runs an impact config (or only its bed preparation and relaxation) and prints the report.

@@ -33,10 +33,9 @@ void add_prepare_command(CLI::App& app) {
     if (!scenario::is_impact_config(document))
       fail("{}: not an impact config (it has no [container], [bed] to prepare or [projectile])",
            args->config);
-    scenario::ImpactRunOptions options =
-        impact_options(args->out_dir, args->threads, "", args->quiet);
-    options.resume = args->resume;
-    run_impact_and_report(document, options, ImpactStages::bed_only);
+    run_impact_and_report(
+        document, impact_options(args->out_dir, args->threads, "", args->quiet, args->resume),
+        ImpactStages::bed_only);
   });
 }
 

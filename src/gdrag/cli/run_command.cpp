@@ -20,15 +20,12 @@ struct RunArguments {
   std::string from;
   std::vector<std::string> overrides;
   bool quiet = false;
-  bool resume = false;
 };
 
 void run_plain(const io::ConfigDocument& document, const RunArguments& args) {
   const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
   document.root().reject_unknown_keys();
-  scenario::RunOptions options = args.run;
-  options.resume = args.resume;
-  const scenario::RunResult result = scenario::run_simulation(spec, options);
+  const scenario::RunResult result = scenario::run_simulation(spec, args.run);
   fmt::print(
       "gdrag run: {} particles, {} walls, dt = {:.4g} s ({:.3g} of the Rayleigh time), {} "
       "steps\n",
@@ -54,16 +51,16 @@ void add_run_command(CLI::App& app) {
                       "relaxed.gdck) instead of the config's bed");
   add_override_option(*command, args->overrides);
   command->add_flag("--quiet", args->quiet, "No progress bar on stderr");
-  command->add_flag("--resume", args->resume,
+  command->add_flag("--resume", args->run.resume,
                     "Continue the interrupted run in --out from its newest checkpoint (same "
                     "config and --from; the threads may differ)");
   set_action(*command, [args] {
     const io::ConfigDocument document = load_config(args->config, args->overrides);
     if (scenario::is_impact_config(document)) {
-      scenario::ImpactRunOptions options =
-          impact_options(args->run.out_dir, args->run.threads, args->from, args->quiet);
-      options.resume = args->resume;
-      run_impact_and_report(document, options, ImpactStages::all);
+      run_impact_and_report(document,
+                            impact_options(args->run.out_dir, args->run.threads, args->from,
+                                           args->quiet, args->run.resume),
+                            ImpactStages::all);
     } else {
       if (!args->from.empty())
         fail(

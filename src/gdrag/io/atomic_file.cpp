@@ -9,6 +9,20 @@
 #include "gdrag/core/error.hpp"
 
 namespace gdrag::io {
+namespace {
+
+// Forces the file's written data onto the disk (fsync), or fails naming it.
+void sync_to_disk(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail("cannot open '{}' to sync it: {}", file.string(), std::strerror(errno));
+  const int synced = ::fsync(fd);
+  const int reason = errno;
+  ::close(fd);
+  if (synced != 0)
+    fail("syncing '{}' to the disk failed: {}", file.string(), std::strerror(reason));
+}
+
+}  // namespace
 
 void ReportingFileBuffer::note_failure(bool failed, int reason) {
   if (failed && !failed_) {
@@ -70,16 +84,6 @@ AtomicOutputFile::~AtomicOutputFile() {
     std::error_code ignored;
     std::filesystem::remove(temporary_, ignored);
   }
-}
-
-void sync_to_disk(const std::filesystem::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail("cannot open '{}' to sync it: {}", file.string(), std::strerror(errno));
-  const int synced = ::fsync(fd);
-  const int reason = errno;
-  ::close(fd);
-  if (synced != 0)
-    fail("syncing '{}' to the disk failed: {}", file.string(), std::strerror(reason));
 }
 
 void AtomicOutputFile::commit() {

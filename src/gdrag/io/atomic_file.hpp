@@ -71,7 +71,6 @@ class ResumableOutputFile {
   std::uintmax_t sync();
   // Syncs, closes and renames TARGET.partial to TARGET.
   void commit();
-  const std::filesystem::path& partial() const { return partial_; }
 
  private:
   std::filesystem::path target_;
@@ -83,9 +82,6 @@ class ResumableOutputFile {
 // Writes a whole file atomically through `write`.
 void write_file_atomically(const std::filesystem::path& target,
                            const std::function<void(std::ostream&)>& write, bool binary = false);
-
-// Forces the file's written data onto the disk (fsync), or fails naming it.
-void sync_to_disk(const std::filesystem::path& file);
 
 // Creates `dir` (and parents) or fails with a message naming it.
 void ensure_directory(const std::filesystem::path& dir);

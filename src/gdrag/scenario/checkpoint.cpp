@@ -85,6 +85,23 @@ std::optional<Checkpoint> RotatingCheckpoint::read() const {
   return std::nullopt;
 }
 
+std::optional<Checkpoint> RotatingCheckpoint::resume(
+    const std::string& format, const std::map<std::string, std::string>& config) const {
+  std::optional<Checkpoint> c = read();
+  if (!c) return c;
+  const std::filesystem::path file = newest();
+  try {
+    if (c->state.at("format") != format)
+      fail("{}: not a '{}' checkpoint (it is '{}')", file.string(), format,
+           c->state.at("format").dump());
+    check_same_config(c->state.at("config").get<std::map<std::string, std::string>>(), config,
+                      file);
+  } catch (const io::Json::exception& e) {
+    fail("{}: the checkpoint's state is incomplete ({})", file.string(), e.what());
+  }
+  return c;
+}
+
 void RotatingCheckpoint::write(const io::Json& state, const dem::Engine& engine) const {
   std::filesystem::path next = newest();
   next += ".next";

@@ -41,6 +41,10 @@ class RotatingCheckpoint {
   // The newest of the two that reads (with a message on stderr when the newest is damaged and
   // the one before is used); nothing when neither exists; an error when neither reads.
   std::optional<Checkpoint> read() const;
+  // For --resume: read(), refused (naming the newest) unless the state's "format" is `format`
+  // and its "config" is `config` but for what only paces the run (check_same_config).
+  std::optional<Checkpoint> resume(const std::string& format,
+                                   const std::map<std::string, std::string>& config) const;
   // Writes the new newest whole (NAME.gdck.next) before the one it replaces becomes the
   // previous. A failed write leaves both as they were.
   void write(const io::Json& state, const dem::Engine& engine) const;

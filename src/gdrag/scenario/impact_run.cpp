@@ -105,11 +105,11 @@ std::filesystem::path checkpoint_source(const ImpactSpec& spec,
   return {};
 }
 
-const RotatingCheckpoint impact_checkpoints(const std::filesystem::path& dir) {
+RotatingCheckpoint impact_checkpoints(const std::filesystem::path& dir) {
   return {dir, "impact"};
 }
 // Inside a bed stage (settling or relaxation).
-const RotatingCheckpoint stage_checkpoints_in(const std::filesystem::path& dir) {
+RotatingCheckpoint stage_checkpoints_in(const std::filesystem::path& dir) {
   return {dir, "stage"};
 }
 
@@ -133,13 +133,11 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
   io::Json stage_extra = io::Json::object();  // details of its report known before it began
   if (resume) {
     const bool built_here = source.empty();
-    if (std::optional<Checkpoint> c = stage_checkpoints_in(out_dir).read()) {
+    if (std::optional<Checkpoint> c =
+            stage_checkpoints_in(out_dir).resume("gdrag stage", spec.simulation.config_values)) {
       const std::filesystem::path file = stage_checkpoints_in(out_dir).newest();
       try {
         const io::Json& state = c->state;
-        if (state.at("format") != "gdrag stage") fail("{}: not a stage checkpoint", file.string());
-        check_same_config(state.at("config").get<std::map<std::string, std::string>>(),
-                          spec.simulation.config_values, file);
         bed.emplace(bed_from_state(state.at("bed"), std::move(c->engine), file));
         impact_dt = state.at("impact_dt").get<double>();
         for (const io::Json& done : state.at("stages_done"))
@@ -279,13 +277,10 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
   // On --resume, an impact checkpoint of the run continues its impact stage.
   std::optional<ImpactProgress> resumed;
   if (options.resume && spec.projectile) {
-    if (std::optional<Checkpoint> c = impact_checkpoints(options.out_dir).read()) {
+    if (std::optional<Checkpoint> c = impact_checkpoints(options.out_dir)
+                                          .resume("gdrag impact", spec.simulation.config_values)) {
       const std::filesystem::path file = impact_checkpoints(options.out_dir).newest();
       try {
-        if (c->state.at("format") != "gdrag impact")
-          fail("{}: not an impact checkpoint", file.string());
-        check_same_config(c->state.at("config").get<std::map<std::string, std::string>>(),
-                          spec.simulation.config_values, file);
         resumed = ImpactProgress::from_json(c->state.at("impact"));
       } catch (const io::Json::exception& e) {
         fail("{}: the checkpoint's scenario state is incomplete ({})", file.string(), e.what());

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <optional>
 
@@ -89,7 +88,7 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
   std::optional<std::uintmax_t> particles_bytes;
   double wall_before = 0.0;
   if (options.resume) {
-    resumed = checkpoints.read();
+    resumed = checkpoints.resume("gdrag run", spec.config_values);
     if (!resumed)
       fail(
           "--resume: {} holds no checkpoint of this run to continue from (run.gdck); run it "
@@ -98,10 +97,6 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
     const std::filesystem::path file = checkpoints.newest();
     try {
       const io::Json& state = resumed->state;
-      if (state.at("format") != "gdrag run")
-        fail("{}: not a plain run's checkpoint", file.string());
-      check_same_config(state.at("config").get<std::map<std::string, std::string>>(),
-                        spec.config_values, file);
       s = state.at("steps").get<std::uint64_t>();
       particles_bytes = state.at("particles_bytes").get<std::uintmax_t>();
       wall_before = state.at("wall_time").get<double>();
