@@ -162,10 +162,11 @@ TEST(FitCommand, AWriteThatFailsNamesTheFileAndLeavesNothingBehind) {
   test::TempDir dir;
   const auto csv = write_impact(dir);
   std::filesystem::create_directories(dir / "out");
-  // A 1 KiB file-size limit (FIT.json is several KiB): the write fails part-way.
-  const auto written =
-      test::run_shell(fmt::format("ulimit -f 1; {} fit {} --out {}", GDRAG_BINARY, csv.string(),
-                                  (dir / "out" / "FIT.json").string()));
+  // A 2 KiB file-size limit: FIT.json (over 3 KiB) fails part-way, while the 1 KiB file that
+  // LLVM's OpenMP runtime writes at start-up (in a clang build) still fits.
+  const auto written = test::run_with_file_size_limit(
+      2048, fmt::format("{} fit {} --out {}", GDRAG_BINARY, csv.string(),
+                        (dir / "out" / "FIT.json").string()));
   const std::string& output = written.output;
   ASSERT_NE(written.exit_code, -1) << "killed: " << output;
   EXPECT_EQ(written.exit_code, 1) << output;

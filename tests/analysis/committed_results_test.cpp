@@ -1,7 +1,11 @@
 // The committed results of the paper's campaign (docs/paper-campaign/) are what `gdrag summarize`
 // makes of the committed runs today. A change to the analysis that moves any number of the table
 // fails here until the table is made again with the command in docs/paper-campaign/README.md.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <regex>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -22,6 +26,30 @@ class WorkingDirectory {
   std::filesystem::path previous_;
 };
 
+// Splits text into the runs between numbers and the numbers themselves; the runs must agree
+// exactly and each number to `relative` of the larger magnitude.
+[[maybe_unused]] void expect_same_text_and_close_numbers(const std::string& made,
+                                                         const std::string& expected,
+                                                         double relative, const std::string& name) {
+  static const std::regex number(R"([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)");
+  auto a = std::sregex_iterator(made.begin(), made.end(), number);
+  auto b = std::sregex_iterator(expected.begin(), expected.end(), number);
+  std::size_t a_end = 0, b_end = 0;
+  for (const std::sregex_iterator end; a != end && b != end; ++a, ++b) {
+    ASSERT_EQ(made.substr(a_end, a->position() - a_end),
+              expected.substr(b_end, b->position() - b_end))
+        << name << " near character " << b->position();
+    const double x = std::stod(a->str()), y = std::stod(b->str());
+    EXPECT_LE(std::abs(x - y), relative * std::max(std::abs(x), std::abs(y)))
+        << name << ": " << a->str() << " against the committed " << b->str();
+    a_end = a->position() + a->length();
+    b_end = b->position() + b->length();
+  }
+  EXPECT_EQ(a == std::sregex_iterator(), b == std::sregex_iterator())
+      << name << ": count of numbers";
+  EXPECT_EQ(made.substr(a_end), expected.substr(b_end)) << name << " at its end";
+}
+
 TEST(CommittedResults, SummarizeRebuildsThePaperCampaignsTables) {
   const std::filesystem::path committed = test::source_dir() / "docs" / "paper-campaign";
   ASSERT_TRUE(std::filesystem::exists(committed / "summary.csv"));
@@ -34,8 +62,18 @@ TEST(CommittedResults, SummarizeRebuildsThePaperCampaignsTables) {
                              (dir / "out").string() + "'");
   }
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  for (const char* name : {"summary.csv", "summary.md", "summary.json"})
-    EXPECT_EQ(test::read_text(dir / "out" / name), test::read_text(committed / name)) << name;
+  for (const char* name : {"summary.csv", "summary.md", "summary.json"}) {
+    const std::string made = test::read_text(dir / "out" / name);
+    const std::string expected = test::read_text(committed / name);
+#ifdef __clang__
+    // The tables were made by GCC's release build, which fuses multiply-adds; clang's rounding
+    // moves the bootstrap errors in their sixth digit, so a clang build checks the text between
+    // the numbers exactly and the numbers to 1e-4 of their size.
+    expect_same_text_and_close_numbers(made, expected, 1e-4, name);
+#else
+    EXPECT_EQ(made, expected) << name;
+#endif
+  }
 }
 
 }  // namespace

@@ -130,9 +130,9 @@ TEST(PlainResume, AFailedWriteNamesItsFileAndTheRunResumesFromTheLastGoodCheckpo
   const auto run = plain.dir / "limited";
   // A file-size limit of half the finished particles.csv: its frames stop fitting half-way,
   // while every checkpoint (one each 20 ms, smaller than a frame) still fits.
-  const auto limited =
-      test::run_shell(fmt::format("ulimit -f {}; {} run {} --out {} --threads 2", frames / 2 / 1024,
-                                  GDRAG_BINARY, plain.config.string(), run.string()));
+  const auto limited = test::run_with_file_size_limit(
+      frames / 2, fmt::format("{} run {} --out {} --threads 2", GDRAG_BINARY, plain.config.string(),
+                              run.string()));
   ASSERT_NE(limited.exit_code, -1) << "killed: " << limited.output;
   EXPECT_EQ(limited.exit_code, 1) << limited.output;
   EXPECT_THAT(limited.output, HasSubstr("writing '" + (run / "particles.csv.partial").string() +

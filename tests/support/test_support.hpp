@@ -2,6 +2,7 @@
 // Helpers shared by all test executables: a scratch folder that cleans up after itself and a
 // way to run the real `gdrag` binary (end-to-end tests go through the same path as users).
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -75,6 +76,12 @@ inline CommandResult run_shell(const std::string& command) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// Runs a command under a file-size limit of `bytes` (util-linux's prlimit: exact bytes, where
+// the shell's `ulimit -f` counts 512- or 1024-byte blocks depending on which shell /bin/sh is).
+inline CommandResult run_with_file_size_limit(std::uintmax_t bytes, const std::string& command) {
+  return run_shell("prlimit --fsize=" + std::to_string(bytes) + " " + command);
 }
 
 // Runs `gdrag ARGS` (the binary of this build) through the shell.
