@@ -10,6 +10,7 @@
 #include "gdrag/core/error.hpp"
 #include "gdrag/core/interrupt.hpp"
 #include "gdrag/scenario/deposition.hpp"
+#include "gdrag/scenario/simulation_spec.hpp"
 
 namespace gdrag::scenario {
 namespace {
@@ -91,9 +92,14 @@ class SteadinessWatch {
     for (const io::Json& s : j)
       samples_.push_back({s.at(0).get<double>(), s.at(1).get<double>(), s.at(2).get<double>()});
   }
-  bool steady() const {
+  bool steady() const { return energy_stopped_falling() && height_range() < height_tolerance_; }
+  // The kinetic energy no longer falls, yet the mean height moves by `compaction` m or more:
+  // energy that no settling bed has, which a step too long for its contacts feeds in.
+  bool compacting_without_losing_energy(double compaction) const {
+    return energy_stopped_falling() && height_range() >= compaction;
+  }
+  bool energy_stopped_falling() const {
     if (samples_.size() < 4 || samples_.front().time > samples_.back().time - window_) return false;
-    if (height_range() >= height_tolerance_) return false;
     const std::size_t half = samples_.size() / 2;
     return median_energy(half, samples_.size()) >= kEnergyHold * median_energy(0, half);
   }
@@ -126,6 +132,33 @@ double mean_height(const dem::ParticleStore& p, double floor_z) {
 
 std::uint64_t steps_per_check(const dem::Engine& engine) {
   return steps_for(kCheckInterval, engine.settings().dt);
+}
+
+// Numerical heating of a settling bed: after the collapse (kinetic energy below kCollapseEnergy
+// m g d per grain; it is of order 1 while the deposit falls into place), its kinetic energy has
+// stopped falling while its mean height still moves by kHeatingCompaction d̄ or more per settle
+// window, for kHeatingHold windows in a row (a bed at rest moves by 1e-5 d̄). Measured on a
+// full-depth column of the full-size P9270 bed (27,320 grains, radius 40 mm): with e = 0.3 at a
+// step of 0.47 t_R the energy held at 1e-3 m g d and the bed crept 4 mm/s denser; at 0.24 t_R it
+// fell to 2e-6 and the bed stood still. The explicit integration of damped, loaded contacts (their
+// tangential and rolling modes are faster than the Rayleigh time says) is then unstable. Both
+// thresholds *assumed*.
+constexpr double kCollapseEnergy = 0.01;
+constexpr double kHeatingCompaction = 1e-3;
+constexpr double kHeatingHold = 2.0;
+
+std::string heating_message(const dem::Engine& engine, double ratio, double window,
+                            double height_range, double diameter) {
+  const double rayleigh = smallest_rayleigh_time(engine.particles(), engine.materials());
+  const double dt = engine.settings().dt;
+  const double advised = dt > 0.25 * rayleigh ? 0.25 * rayleigh : 0.5 * dt;
+  return fmt::format(
+      "settling: the bed heats numerically: for {:.2g} s its kinetic energy has stayed near "
+      "{:.3g} m g d per grain while it kept compacting ({:.2g} d over {} s); a settling bed loses "
+      "energy. The step {:.3g} s is {:.2f} of the grains' Rayleigh time ({:.3g} s), too long for "
+      "these loaded, damped contacts: set simulation.preparation_dt to at most {:.3g} s",
+      kHeatingHold * window, ratio, height_range / diameter, window, dt, dt / rayleigh, rayleigh,
+      advised);
 }
 
 // Calls the stage's checkpoint writer when its interval has passed or a signal asks to stop.
@@ -224,6 +257,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
   int calm_checks = 0;
   const double diameter = criterion.mean_diameter();
   SteadinessWatch steadiness(bed.settle_window, bed.settle_height_change * diameter);
+  double heating_since = INFINITY;  // when the bed began to compact without losing energy
   std::string settled_by;
   io::Json history = {{"time", io::Json::array()},
                       {"kinetic_energy_per_grain_over_mgd", io::Json::array()},
@@ -233,6 +267,8 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
     ratio = resume->at("ratio").is_null() ? INFINITY : resume->at("ratio").get<double>();
     calm_checks = resume->at("calm_checks").get<int>();
     steadiness.restore(resume->at("steadiness"));
+    if (const auto& since = resume->value("heating_since", io::Json()); !since.is_null())
+      heating_since = since.get<double>();
     history = resume->at("history");
   }
   CheckpointPacer pacer(checkpoints);
@@ -246,6 +282,8 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
                     {"ratio", std::isfinite(ratio) ? io::Json(ratio) : io::Json(nullptr)},
                     {"calm_checks", calm_checks},
                     {"steadiness", steadiness.to_json()},
+                    {"heating_since",
+                     std::isfinite(heating_since) ? io::Json(heating_since) : io::Json(nullptr)},
                     {"history", history}};
   };
   while (true) {
@@ -262,6 +300,9 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
       ratio = now;
       calm_checks = ratio < bed.settle_energy ? calm_checks + 1 : 0;
       steadiness.add(t, now, height);
+      const bool heating = ratio < kCollapseEnergy && steadiness.compacting_without_losing_energy(
+                                                          kHeatingCompaction * diameter);
+      heating_since = heating ? std::min(heating_since, t) : INFINITY;
     }
     if (calm_checks == kCalmChecks) {
       report.ended_by = fmt::format("settled (kinetic energy {:.3g} m g d per grain)", ratio);
@@ -276,6 +317,9 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
       settled_by = "steady";
       break;
     }
+    if (t - heating_since >= kHeatingHold * bed.settle_window)
+      fail("{}",
+           heating_message(engine, ratio, bed.settle_window, steadiness.height_range(), diameter));
     if (t >= bed.settle_time_limit) {
       ratio = criterion.kinetic_ratio(engine);
       report.ended_by = fmt::format(

@@ -14,7 +14,8 @@
 namespace gdrag::scenario {
 
 // "auto" picks this fraction of the smallest Rayleigh time; a step above the stability limit
-// (kStableFraction × the smallest Rayleigh time) is refused.
+// (kStableFraction × the smallest Rayleigh time) is refused. That limit is a single contact's:
+// a deep bed of damped grains can heat at 0.47 t_R, which the settling stage detects.
 inline constexpr double kAutoStepFraction = 0.1;
 inline constexpr double kStableFraction = 0.5;
 
