@@ -50,8 +50,10 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # UBSan's object-size, alignment and null checks make Eigen's small functions too big for the
 # inliner, and the sanitized suite (the `asan` preset) then ran about a hundred times slower than
 # Release; forcing Eigen's inlining keeps every check.
+# GDRAG_SANITIZED lets the longest end-to-end tests run a smaller case there.
 if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
-  add_compile_definitions("EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
+  add_compile_definitions("EIGEN_STRONG_INLINE=inline __attribute__((always_inline))"
+                          GDRAG_SANITIZED)
 endif()
 
 include(cmake/gdrag_part.cmake)

@@ -15,9 +15,8 @@ fi
 start=$SECONDS
 cmake --preset asan && cmake --build --preset asan
 echo "sanitize: asan build done after $((SECONDS - start)) s"
-# Any error report (a leak included) fails the test that made it.
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
-export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# The asan test preset sets the sanitizers' options: any report, a leak included, fails the
+# test that made it.
 ctest --preset asan
 echo "sanitize: asan suite done after $((SECONDS - start)) s"
 

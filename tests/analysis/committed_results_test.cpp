@@ -67,9 +67,13 @@ TEST(CommittedResults, SummarizeRebuildsThePaperCampaignsTables) {
     const std::string expected = test::read_text(committed / name);
 #ifdef __clang__
     // The tables were made by GCC's release build, which fuses multiply-adds; clang's rounding
-    // moves the bootstrap errors in their sixth digit, so a clang build checks the text between
-    // the numbers exactly and the numbers to 1e-4 of their size.
-    expect_same_text_and_close_numbers(made, expected, 1e-4, name);
+    // moves the bootstrap errors in their sixth digit and the fits' iteration counts, so a clang
+    // build checks the text between the numbers exactly, the numbers to 1e-4 of their size, and
+    // not the iteration counts.
+    static const std::regex iterations(R"("iterations": [0-9]+)");
+    expect_same_text_and_close_numbers(std::regex_replace(made, iterations, "\"iterations\""),
+                                       std::regex_replace(expected, iterations, "\"iterations\""),
+                                       1e-4, name);
 #else
     EXPECT_EQ(made, expected) << name;
 #endif

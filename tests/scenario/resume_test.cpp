@@ -19,12 +19,19 @@ using testing::HasSubstr;
 
 // A bed of 2000 grains, relaxed at g = 0, hit at 1.5 m/s for 0.04 s, a snapshot every 2 ms and
 // a checkpoint every 50 ms of wall time in every stage: a few seconds in all on two cores.
+// Under the sanitizers, which run it some twenty times slower, 600 grains for 0.02 s: the
+// stops are timed from the checkpoints, so they still fall in every stage.
 std::string resume_config() {
   test::SmallImpact s;
+#ifdef GDRAG_SANITIZED
+  s.grains = 600;
+  s.duration = 0.02;
+#else
   s.grains = 2000;
   s.container_radius = 0.022;
-  s.relax_duration = 0.01;
   s.duration = 0.04;
+#endif
+  s.relax_duration = 0.01;
   s.extra = "\n[output]\nsnapshot_interval = 0.002\ncheckpoint_interval = 0.05\n";
   return test::small_impact_toml(s);
 }
