@@ -30,7 +30,9 @@ for target in config trajectory metawear packing snapshot checkpoint; do
   inputs=("$work/$target")
   if [[ -d tests/fuzz/regressions/$target ]]; then inputs+=("$repo/tests/fuzz/regressions/$target"); fi
   status=0
-  (cd "$work" && "$repo/build/asan/tests/fuzz/fuzz_$target" "${inputs[@]}" \
+  # A fixed seed: every CI run walks the same mutations (as far as its time allows), so a
+  # finding is reproducible and CI does not fail by chance; long exploratory runs vary the seed.
+  (cd "$work" && "$repo/build/asan/tests/fuzz/fuzz_$target" "${inputs[@]}" -seed=1 \
     -max_total_time="$seconds" -rss_limit_mb=4096 -print_final_stats=1 > "$work/$target.log" 2>&1) ||
     status=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/$target.log")

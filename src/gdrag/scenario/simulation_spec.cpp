@@ -1,6 +1,7 @@
 #include "gdrag/scenario/simulation_spec.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -214,14 +215,22 @@ InitialOverlap check_initial_overlaps(const dem::ParticleStore& particles,
   double largest = 0;
   for (double r : particles.radius) largest = std::max(largest, r);
   const double cell = 2 * largest;
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
+  // Unsigned: the hash may wrap, which is defined for unsigned arithmetic only.
   auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
+    return (static_cast<std::uint64_t>(x) * 73856093u) ^
+           (static_cast<std::uint64_t>(y) * 19349663u) ^
+           (static_cast<std::uint64_t>(z) * 83492791u);
+  };
+  // A particle any distance away is a valid input: cells beyond ±2^20 share the outermost ones
+  // (the distances decide, the cells only group), so no cell index leaves the integers.
+  constexpr double kOutermostCell = 1 << 20;
+  auto cell_of = [&](double v) {
+    return static_cast<std::int64_t>(
+        std::clamp(std::floor(v / cell), -kOutermostCell, kOutermostCell));
   };
   auto coords = [&](const Vec3& x) {
-    return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(x.x() / cell)),
-                                       static_cast<std::int64_t>(std::floor(x.y() / cell)),
-                                       static_cast<std::int64_t>(std::floor(x.z() / cell))};
+    return std::array<std::int64_t, 3>{cell_of(x.x()), cell_of(x.y()), cell_of(x.z())};
   };
   for (std::size_t k = 0; k < n; ++k) {
     const auto c = coords(particles.position[k]);
