@@ -100,59 +100,28 @@ settle_time_limit = 0.25
 
 // A deep bed's bottom in miniature: 683 P9270 grains in a 20 mm column settled at 10 g carry the
 // contact loads of the full-size bed's 0.19 m at 1 g. With e = 0.3, a step of 0.47 t_R feeds
-// energy into those loaded contacts (the energy held near 2e-4 m g d while the bed crept 0.3 mm
-// denser in 0.2 s, measured): the preparation stops and says which step would do. At 0.24 t_R
-// the same bed settles (kinetic energy below 1e-6 m g d by 0.1 s, measured).
+// energy into those loaded contacts (the energy held near 2e-4 m g d while the bed crept
+// 0.016 d per 50 ms, measured): the preparation stops and says which step would do. At 0.24 t_R
+// the same bed settles (5e-5 m g d by 0.053 s, measured).
 TEST(GravityProtocol, ABedThatHeatsAtTooLongAStepStopsAndNamesTheStepThatSettlesIt) {
   test::TempDir dir;
-  test::write_text(dir / "column.toml", R"([simulation]
-dt = 1e-5
-preparation_dt = 2e-5
-duration = 0.01
-[gravity]
-vector = [0, 0, 0]
-[[materials]]
-preset = "epp-p9270"
-name = "epp"
-restitution = 0.3
-[[materials]]
-name = "plastic"
-density = 1200
-youngs_modulus = 2e9
-poisson_ratio = 0.35
-restitution = 0.4
-friction = 0.5
-[container]
-radius = 0.02
-height = 0.05
-material = "plastic"
-[bed]
-count = 683
-radius_min = 0.0016
-radius_max = 0.0018
-material = "epp"
-preparation_gravity = 98.1
-settle_time_limit = 0.4
-[relaxation]
-duration = 0.001
-[projectile]
-diameter = 0.032
-mass = 0.01572
-material = "plastic"
-v0 = 1.5
-)");
-  const auto hot = test::run_gdrag(
-      fmt::format("prepare {0}/column.toml --out {0}/hot --threads 1", dir.path().string()));
+  SmallImpact column;
+  column.grains = 683;
+  column.container_radius = 0.02;
+  column.preparation_gravity = 98.1;
+  column.relax_duration = 0.001;
+  test::write_text(dir / "column.toml", test::small_impact_toml(column));
+  const std::string prepare = fmt::format(
+      "prepare {0}/column.toml --threads 1 --set 'materials[0].restitution=0.3' --out {0}",
+      dir.path().string());
+  const auto hot = test::run_gdrag(prepare + "/hot --set simulation.preparation_dt=2e-5");
   EXPECT_EQ(hot.exit_code, 1) << hot.output;
   EXPECT_THAT(hot.output, HasSubstr("settling: the bed heats numerically"));
   EXPECT_THAT(hot.output, HasSubstr("The step 2e-05 s is 0.47 of the grains' Rayleigh time"));
   EXPECT_THAT(hot.output, HasSubstr("set simulation.preparation_dt to at most 1.06e-05 s"));
   EXPECT_FALSE(std::filesystem::exists(dir / "hot" / "prepared.gdck"));
 
-  const auto cool =
-      test::run_gdrag(fmt::format("prepare {0}/column.toml --out {0}/cool --threads 1 --set "
-                                  "simulation.preparation_dt=1e-5",
-                                  dir.path().string()));
+  const auto cool = test::run_gdrag(prepare + "/cool --set simulation.preparation_dt=1e-5");
   ASSERT_EQ(cool.exit_code, 0) << cool.output;
   const io::Json summary = io::read_json(dir / "cool" / "summary.json");
   EXPECT_EQ(summary["stages"][0]["settled_by"], "kinetic_energy");

@@ -146,12 +146,14 @@ std::uint64_t steps_per_check(const dem::Engine& engine) {
 constexpr double kCollapseEnergy = 0.01;
 constexpr double kHeatingCompaction = 1e-3;
 constexpr double kHeatingHold = 2.0;
+constexpr double kAdvisedStepFraction = 0.25;  // of t_R: the measured column settles at 0.24
 
 std::string heating_message(const dem::Engine& engine, double ratio, double window,
                             double height_range, double diameter) {
   const double rayleigh = smallest_rayleigh_time(engine.particles(), engine.materials());
   const double dt = engine.settings().dt;
-  const double advised = dt > 0.25 * rayleigh ? 0.25 * rayleigh : 0.5 * dt;
+  const double bound = kAdvisedStepFraction * rayleigh;
+  const double advised = dt > bound ? bound : 0.5 * dt;
   return fmt::format(
       "settling: the bed heats numerically: for {:.2g} s its kinetic energy has stayed near "
       "{:.3g} m g d per grain while it kept compacting ({:.2g} d over {} s); a settling bed loses "

@@ -1,8 +1,8 @@
 #include "gdrag/scenario/simulation_spec.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <unordered_map>
