@@ -4,6 +4,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include "gdrag/dem/engine.hpp"
 #include "gdrag/io/config.hpp"
@@ -78,6 +79,46 @@ inline ImpactRecord watch_impact(dem::Engine& engine, double time_limit) {
     }
   }
   return record;
+}
+
+// A projectile enters a resting lattice at g = 0: 16 × 16 × 12 grains (3072, enough for every loop
+// to run on two threads) 0.04 mm apart, and a sphere eight times their size 0.05 mm above them,
+// moving down at 1.5 m/s.
+inline dem::Engine resting_lattice_hit(bool skip_resting = true,
+                                       const dem::ActivitySettings& activity = {}) {
+  using namespace dem;
+  const Material epp{"epp", 117, 5e6, 0.3, 0.4, 0.5, 0.0};
+  const Material plastic{"plastic", 1200, 2e9, 0.35, 0.4, 0.5, 0.0};
+  const double r = 1e-3, spacing = 2.04e-3;
+  const int nx = 16, nz = 12;
+  ParticleStore p;
+  std::int64_t id = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i)
+        p.add(Vec3(i, j, k) * spacing, Vec3::Zero(), Vec3::Zero(), r, epp.density, 0, id++);
+  const double big = 8e-3;
+  const double centre = 0.5 * (nx - 1) * spacing;
+  p.add(Vec3(centre + 0.3e-3, centre, (nz - 1) * spacing + r + big + 0.05e-3), Vec3(0, 0, -1.5),
+        Vec3::Zero(), big, plastic.density, 1, id++);
+  EngineSettings settings;
+  settings.dt = 1e-6;  // a fifth of the grains' Rayleigh time
+  settings.skin = 0.2e-3;
+  settings.skip_resting = skip_resting;
+  settings.activity = activity;
+  return Engine(std::move(p), {}, MaterialTable({epp, plastic}, std::vector<PairOverride>{}),
+                settings);
+}
+
+// The same particles in the same order with the same positions, velocities and spins, bit for bit.
+inline void expect_same_motion(const dem::ParticleStore& a, const dem::ParticleStore& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a.id[k], b.id[k]);
+    ASSERT_EQ(a.position[k], b.position[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.velocity[k], b.velocity[k]) << "particle " << a.id[k];
+    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << "particle " << a.id[k];
+  }
 }
 
 }  // namespace gdrag::test

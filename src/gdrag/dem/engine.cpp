@@ -49,6 +49,7 @@ Engine::Engine(ParticleStore particles, std::vector<Wall> walls, MaterialTable m
   wall_lists_.resize(walls_.size());
   pairs_.row_start.assign(grain_count_ + 1, 0);
   activity_.reset(grain_count_);
+  set_activity(settings_.activity);  // checks the thresholds
 }
 
 std::optional<MaterialId> Engine::shared_grain_material() const {
@@ -66,8 +67,13 @@ std::size_t Engine::index_of(std::int64_t id) const {
 
 void Engine::set_gravity(const Vec3& gravity) {
   settings_.gravity = gravity;
-  // A resting grain's force holds the old gravity: it must take the next step.
+  // A resting grain's force holds the old gravity: it must take the next step. A frozen one
+  // starts from rest under the new gravity, and the grains are classified again.
+  for (std::uint32_t k = 0; k < grain_count_; ++k)
+    if (activity_.frozen(k)) wake(k);
   activity_.wake_all();
+  frozen_grains_ = 0;
+  classified_ = false;
 }
 
 void Engine::set_time_step(double dt) {
@@ -114,7 +120,9 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, const Vec3& omega
 // time passes here.
 void Engine::initialize() {
   bounds_.speed = DriftBounds::kUnknown;  // velocities may have been set
-  activity_.wake_all();
+  activity_.wake_all();  // frozen grains too: they rest, and the forces are evaluated anew
+  frozen_grains_ = 0;
+  classified_ = false;
   activity_.forget_touches();
   rebuild();
   reset_large_forces();  // the grains' forces are set back by the pair pass (all are awake)
@@ -153,6 +161,7 @@ void Engine::advance_to_forces(bool close_grains) {
         blocks_.threads() != threads_for(grain_count_))
       balance_threads();
   }
+  update_activity();
   compute_forces(true, {drift_in_pass, close_grains});
   kick_large();
 }
@@ -221,6 +230,7 @@ void Engine::rebuild() {
   }
   stats_.pairs = pairs_.size();
   blocks_.split(pairs_, grain_count_);
+  lay_out_activity();
   balance_threads();
 }
 

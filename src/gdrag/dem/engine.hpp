@@ -7,7 +7,8 @@
 //   grain_pairs.*       the half list of grain pairs and the carrying of contact history
 //   list_validity.hpp   when the lists go stale (bounds on the grains' drift)
 //   force_blocks.*      force blocks and the threads' runs of them
-//   grain_activity.hpp  resting grains, skipped exactly
+//   grain_activity.hpp  resting grains, skipped exactly; frozen grains (adaptive mode)
+//   adaptive_activity.cpp  which grains freeze and when they wake (adaptive mode)
 //   integration.cpp     kick and drift
 //   pair_pass.cpp       the grain pair pass (with each block's wall contacts)
 //   wall_contacts.*     grains against walls
@@ -56,6 +57,7 @@ struct EngineSettings {
   RollingModel rolling = RollingModel::none;
   bool sort_particles = true;    // reorder grains by cell at each rebuild (memory locality)
   bool skip_resting = true;      // skip grains at rest without contacts (exact; see above)
+  ActivitySettings activity;     // exact unless chosen otherwise (grain_activity.hpp)
   ContactModelSettings contact;  // Hertz–Mindlin unless chosen otherwise (contact_models.hpp)
 };
 
@@ -105,6 +107,8 @@ class Engine {
   double time() const { return time_; }
   std::uint64_t steps_done() const { return steps_; }
   const ParticleStore& particles() const { return p_; }
+  // Grains are the particles [0, grain_count()); large particles follow.
+  std::uint32_t grain_count() const { return grain_count_; }
   const std::vector<Wall>& walls() const { return walls_; }
   const MaterialTable& materials() const { return materials_; }
   const EngineSettings& settings() const { return settings_; }
@@ -114,6 +118,9 @@ class Engine {
   void set_time_step(double dt);
   // A new skin for the grains' list; the list is rebuilt with it now.
   void set_skin(double skin);
+  // Exact or adaptive from the next step on (grain_activity.hpp); back to exact wakes every
+  // frozen grain.
+  void set_activity(const ActivitySettings& activity);
   // Sets every velocity and spin to zero (quenching a bed).
   void zero_velocities();
   // Replaces one particle's velocity and spin (launching a projectile).
@@ -136,6 +143,9 @@ class Engine {
   std::uint64_t drifts_in_pair_pass() const { return drifts_in_pair_pass_; }
   // Grains skipped by the last step: at rest and free of contacts (see the top of this file).
   std::size_t resting_count() const;
+  // Grains frozen in adaptive mode now, and how often they were classified.
+  std::size_t frozen_count() const { return frozen_grains_; }
+  std::uint64_t classifications() const { return classifications_; }
   // Force on a particle from the last force evaluation: all of it, or its contacts' share only.
   Vec3 force_on(std::size_t index) const { return p_.force[index]; }
   Vec3 contact_force_on(std::size_t index) const {
@@ -158,6 +168,18 @@ class Engine {
   // Whether no neighbor list can go stale in this step's drift (see list_validity.hpp).
   bool drift_fits_lists() const;
   double large_skin_of(std::uint32_t owner) const;
+
+  // Adaptive activity (adaptive_activity.cpp). Classifies the grains when it is due or a frozen
+  // region must wake; called before the forces.
+  void update_activity();
+  bool activity_due() const;
+  bool faster_than_quiet(std::uint32_t k) const;
+  void classify_activity();
+  // The layout of the pair pass from the frozen flags and the pair list (after each
+  // classification and rebuild).
+  void lay_out_activity();
+  void freeze(std::uint32_t k);
+  void wake(std::uint32_t k);
   std::optional<MaterialId> shared_grain_material() const;
   // Runs body(thread, begin, end) on the grains of each thread's blocks, threads in parallel.
   template <class Body>
@@ -251,6 +273,11 @@ class Engine {
   // for the next block's grains; per thread, those of its first block for that block's grains.
   std::vector<std::vector<HeldShare>> carry_, held_;
   GrainActivity activity_;
+  ActivityLayout layout_;
+  std::uint64_t classified_at_ = 0;  // the step of the last classification
+  bool classified_ = false;          // since the mode was set, the engine loaded or initialised
+  std::uint64_t classifications_ = 0;
+  std::size_t frozen_grains_ = 0;  // counted at each classification (only then grains freeze)
   std::vector<LargeList> large_lists_;
   std::vector<ContactList> wall_lists_;
   // Contacts of large particles with walls and with each other, keyed by (id, id or −1 − wall).

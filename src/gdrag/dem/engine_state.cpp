@@ -20,8 +20,9 @@ constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'E', 'N', 'G', '1'};
 // 2: pair history split in shear, rolling; 3: no per-pair partner torques or reverse index,
 // settings gained skip_resting; 4: the cell grid's axis order (a layout-3 state has z slowest,
 // and is still read); 5: settings field by field, with the contact model; 6: walls field by
-// field (a struct's padding bytes are indeterminate: the same state must give the same bytes).
-constexpr std::uint32_t kLayoutVersion = 6;
+// field (a struct's padding bytes are indeterminate: the same state must give the same bytes);
+// 7: the activity mode in the settings, the grains' activity flags and the classification clock.
+constexpr std::uint32_t kLayoutVersion = 7;
 constexpr std::uint32_t kOldestLayoutRead = 3;
 // No vector in a state holds more elements than this; a larger count means damaged data.
 constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 34;
@@ -49,6 +50,10 @@ void save_settings(ByteWriter& w, const EngineSettings& s) {
   w.value(s.skip_resting);
   w.value(s.contact.index);
   w.value(s.contact.characteristic_velocity);
+  w.value(s.activity.mode);
+  w.value(s.activity.quiet_speed);
+  w.value(s.activity.buffer_layers);
+  w.value(s.activity.interval);
 }
 
 EngineSettings load_settings(ByteReader& r, std::uint32_t version) {
@@ -75,6 +80,11 @@ EngineSettings load_settings(ByteReader& r, std::uint32_t version) {
   s.skip_resting = r.value<bool>();
   s.contact.index = r.value<std::uint32_t>();
   s.contact.characteristic_velocity = r.value<double>();
+  if (version < 7) return s;  // exact activity, the only mode then
+  s.activity.mode = r.value<ActivityMode>();
+  s.activity.quiet_speed = r.value<double>();
+  s.activity.buffer_layers = r.value<std::uint32_t>();
+  s.activity.interval = r.value<std::uint32_t>();
   return s;
 }
 
@@ -168,6 +178,10 @@ void Engine::save(std::ostream& out) const {
     w.value(history);
   }
   w.value(stats_);
+  w.vector(activity_.awake);
+  w.value(classified_at_);
+  w.value(classified_);
+  w.value(classifications_);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (!out) fail("writing the engine state failed");
 }
@@ -261,11 +275,26 @@ Engine Engine::load(std::istream& in) {
     engine.large_extra_history_[key] = r.value<ContactHistory>();
   }
   engine.stats_ = r.value<NeighborStats>();
-  // Not saved, as they change no result: which grains rest (all are taken as moving) and how
-  // the work is shared. The force blocks follow from the pair list.
   engine.activity_.reset(engine.grain_count_);
+  if (version >= 7) {
+    const auto mode = static_cast<std::uint8_t>(engine.settings_.activity.mode);
+    require(mode <= static_cast<std::uint8_t>(ActivityMode::adaptive), "activity mode");
+    engine.activity_.awake = r.vector<GrainActivity::Flag>(kMaxElements);
+    require(engine.activity_.awake.size() == engine.grain_count_, "activity flags");
+    for (GrainActivity::Flag f : engine.activity_.awake)
+      require(f <= GrainActivity::kFrozen &&
+                  (f != GrainActivity::kFrozen || engine.settings_.activity.adaptive()),
+              "activity flags");
+    engine.classified_at_ = r.value<std::uint64_t>();
+    engine.classified_ = r.value<bool>();
+    engine.classifications_ = r.value<std::uint64_t>();
+  }
+  engine.frozen_grains_ = engine.activity_.frozen_count();
+  // Not saved, as it changes no result: how the work is shared. The force blocks follow from the
+  // pair list, the adaptive layout from them and the activity flags.
   engine.grain_material_ = engine.shared_grain_material();
   engine.blocks_.split(engine.pairs_, engine.grain_count_);
+  engine.lay_out_activity();
   engine.balance_threads();
   return engine;
 }

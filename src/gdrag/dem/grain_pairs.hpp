@@ -76,6 +76,8 @@ void carry_pair_history(GrainPairList& list, const GrainPairList& old,
       if (a > c) history = Law::reversed(history);
       list.shear[found] = history.shear;
       if (rolling) list.rolling[found] = history.rolling;
+      // The force too: a contact the pass does not sweep (frozen grains) keeps reporting it.
+      list.force[found] = a > c ? Vec3(-old.force[q]) : old.force[q];
       // The overlap comes along as the marker of a contact (see the pair pass).
       list.overlap[found] = old.overlap[q];
     }

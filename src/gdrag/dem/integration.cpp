@@ -27,6 +27,10 @@ inline void Engine::kick_one(std::size_t k) {
 // the grain's next step changes nothing, so it is skipped until something touches it.
 inline void Engine::close_grain(std::uint32_t k) {
   if (!activity_.awake[k] && !activity_.touched[k]) return;
+  if (activity_.frozen(k)) {  // held where it is; its moving neighbors' shares are dropped
+    activity_.touched[k] = 0;
+    return;
+  }
   kick_one(k);
   activity_.awake[k] = !settings_.skip_resting || activity_.touched[k] ||
                        p_.velocity[k] != Vec3::Zero() || p_.angular_velocity[k] != Vec3::Zero();
@@ -54,7 +58,8 @@ void Engine::drift_grains(std::uint32_t begin, std::uint32_t end, bool close_gra
   double far = farthest_squared, fast = fastest_squared;
   for (std::uint32_t k = begin; k < end; ++k) {
     if (close_grains) close_grain(k);
-    if (!activity_.awake[k]) continue;  // at rest, no force: nothing changes (its force is 0)
+    // At rest with no force (its force is 0), or frozen: nothing changes.
+    if (activity_.awake[k] != GrainActivity::kAwake) continue;
     kick_one(k);
     p_.position[k] += dt * p_.velocity[k];
     far = std::max(far, (p_.position[k] - at_build[k]).squaredNorm());

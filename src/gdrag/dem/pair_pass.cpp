@@ -92,8 +92,7 @@ void Engine::grain_pair_pass(bool advance_springs, DriftInPass drift, double& st
 double Engine::largest_acceleration_squared(std::uint32_t begin, std::uint32_t end) const {
   double largest = 0.0;
   for (std::uint32_t k = begin; k < end; ++k)
-    if (activity_.awake[k] | activity_.touched[k])
-      largest = std::max(largest, acceleration_squared(k));
+    if (activity_.kicked_next(k)) largest = std::max(largest, acceleration_squared(k));
   return largest;
 }
 
@@ -116,6 +115,7 @@ void Engine::grain_pair_forces(const Model& model, bool advance_springs, DriftIn
   // Per thread, squared: displacement, speed, acceleration.
   std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0), steepest_of(threads, 0.0);
   auto prepare_block = [&](int t, std::uint32_t b) {
+    if (layout_.is_dormant(b)) return;  // nothing in it moves
     if (drift.wanted)
       drift_grains(blocks_.begin(b), blocks_.end(b), drift.close_grains, farthest[t], fastest[t]);
     start_block_forces(b);
@@ -197,6 +197,7 @@ void Engine::block_pair_forces(const Model& model, std::uint32_t block, bool adv
   std::vector<HeldShare>& carry = carry_[block];
   carry.clear();
   if (direct.begin != begin) own.clear();
+  if (layout_.is_dormant(block)) return;
   auto add_share = [&](std::uint32_t grain, Vec3 force, Vec3 torque) {
     if (grain >= direct.begin && grain < direct.end) {
       p_.force[grain] += force;
@@ -210,7 +211,15 @@ void Engine::block_pair_forces(const Model& model, std::uint32_t block, bool adv
   const std::uint32_t* owner = pl.owner.data();
   const std::uint32_t* partner = pl.partner.data();
   const std::size_t list_size = pl.partner.size();
-  const std::uint32_t pairs_end = pl.row_start[end];
+  // The ranges of pairs to sweep: the block's whole list, or in adaptive mode the rows that
+  // hold a moving grain.
+  const ActivityLayout::PairRange whole{pl.row_start[begin], pl.row_start[end]};
+  const ActivityLayout::PairRange* ranges = &whole;
+  std::uint32_t range_count = 1;
+  if (!layout_.empty()) {
+    ranges = layout_.segments.data() + layout_.segment_start[block];
+    range_count = layout_.segment_start[block + 1] - layout_.segment_start[block];
+  }
   constexpr std::uint32_t kAhead = 32;
   // The vector loops below run over whole vectors of kLanes contacts; the lanes past a chunk's
   // last contact compute on stale but set entries (hence the zeros here), and are dropped.
@@ -223,105 +232,106 @@ void Engine::block_pair_forces(const Model& model, std::uint32_t block, bool adv
     const PairConstants& pair = materials_.pair(*grain_material_, *grain_material_);
     for (std::uint32_t n = 0; n < kChunk; ++n) in.put_constants(n, pair);
   }
-  for (std::uint32_t chunk = pl.row_start[begin]; chunk < pairs_end; chunk += kChunk) {
-    const std::uint32_t chunk_end = std::min(pairs_end, chunk + kChunk);
-    // The pairs within reach, with their separation, distance squared and radii, and those come
-    // apart.
-    std::uint32_t near_count = 0, parted_count = 0;
-    for (std::uint32_t k = chunk; k < chunk_end; ++k) {
-      const std::uint32_t i = owner[k], j = partner[k];
-      const double ri = p_.radius[i], rj = p_.radius[j];
-      const double reach = ri + rj;
-      const Vec3 separation = p_.position[i] - p_.position[j];
-      const double dist2 = separation.squaredNorm();
-      const bool within = dist2 < reach * reach;
-      __builtin_prefetch(&p_.velocity[j]);
-      __builtin_prefetch(&p_.angular_velocity[j]);
-      __builtin_prefetch(&p_.inv_mass[j]);
-      __builtin_prefetch(&pl.shear[k]);
-      if (k + kAhead < list_size) {
-        __builtin_prefetch(&p_.position[partner[k + kAhead]]);
-        __builtin_prefetch(&p_.radius[partner[k + kAhead]]);
+  for (std::uint32_t r = 0; r < range_count; ++r)
+    for (std::uint32_t chunk = ranges[r].begin; chunk < ranges[r].end; chunk += kChunk) {
+      const std::uint32_t chunk_end = std::min(ranges[r].end, chunk + kChunk);
+      // The pairs within reach, with their separation, distance squared and radii, and those come
+      // apart.
+      std::uint32_t near_count = 0, parted_count = 0;
+      for (std::uint32_t k = chunk; k < chunk_end; ++k) {
+        const std::uint32_t i = owner[k], j = partner[k];
+        const double ri = p_.radius[i], rj = p_.radius[j];
+        const double reach = ri + rj;
+        const Vec3 separation = p_.position[i] - p_.position[j];
+        const double dist2 = separation.squaredNorm();
+        const bool within = dist2 < reach * reach;
+        __builtin_prefetch(&p_.velocity[j]);
+        __builtin_prefetch(&p_.angular_velocity[j]);
+        __builtin_prefetch(&p_.inv_mass[j]);
+        __builtin_prefetch(&pl.shear[k]);
+        if (k + kAhead < list_size) {
+          __builtin_prefetch(&p_.position[partner[k + kAhead]]);
+          __builtin_prefetch(&p_.radius[partner[k + kAhead]]);
+        }
+        near[near_count] = k;
+        put(in.separation, near_count, separation);
+        near_dist2[near_count] = dist2;
+        near_ri[near_count] = ri;
+        near_rj[near_count] = rj;
+        near_count += within;
+        parted[parted_count] = k;
+        parted_count += !within & (pl.overlap[k] != 0);
       }
-      near[near_count] = k;
-      put(in.separation, near_count, separation);
-      near_dist2[near_count] = dist2;
-      near_ri[near_count] = ri;
-      near_rj[near_count] = rj;
-      near_count += within;
-      parted[parted_count] = k;
-      parted_count += !within & (pl.overlap[k] != 0);
-    }
-    for (std::uint32_t n = 0; n < parted_count; ++n) separate(parted[n]);
-    const std::uint32_t lanes = (near_count + kLanes - 1) / kLanes * kLanes;
-    // The contacts' inputs, gathered into one array per component, so that the law runs over
-    // them as one vector loop. Entries that are no contact (rounding put the root at the reach,
-    // or both grains are fixed) are evaluated too, harmlessly, and dropped below.
-    for (std::uint32_t n = 0; n < near_count; ++n) {
-      const std::uint32_t k = near[n];
-      const std::uint32_t i = owner[k], j = partner[k];
-      put(in.relative_velocity, n, p_.velocity[i] - p_.velocity[j]);
-      put(in.spin_i, n, p_.angular_velocity[i]);
-      put(in.spin_j, n, p_.angular_velocity[j]);
-      put(in.shear, n, pl.shear[k]);
-      if constexpr (kRolling == RollingModel::epsd) put(in.rolling, n, pl.rolling[k]);
-      in.inverse_mass_sum[n] = p_.inv_mass[i] + p_.inv_mass[j];
-      if (!uniform_pairs) in.put_constants(n, materials_.pair(p_.material[i], p_.material[j]));
-    }
-    // One contact per vector lane (GCC vectorises this loop by itself: -fopt-info-vec). The law
-    // always advances the springs here and the loop below keeps them only when asked (the forces
-    // are the same either way), so that this loop has no branch on it.
-    double overlap_of[kChunk];
-    for (std::uint32_t n = 0; n < lanes; ++n) {
-      // pair_geometry's work, in plain doubles, from what the sieve and the gather hold (the
-      // radii are not loaded again: loading them measured 4 % slower on the 50k bed).
-      const double reach = near_ri[n] + near_rj[n];
-      const double dist = std::sqrt(near_dist2[n]);
-      const double overlap = reach - dist;
-      const double effective_radius = near_ri[n] * near_rj[n] / reach;
-      const double lever_i = lever_arm(near_ri[n], overlap);
-      const double lever_j = lever_arm(near_rj[n], overlap);
-      const PlainVec3 spin_i = get(in.spin_i, n), spin_j = get(in.spin_j, n);
-      BasicContactGeometry<PlainVec3> g;
-      g.normal = get(in.separation, n) * (1.0 / dist);
-      g.overlap = overlap;
-      g.relative_velocity = get(in.relative_velocity, n);
-      g.surface_spin = lever_i * spin_i + lever_j * spin_j;
-      g.relative_spin = spin_i - spin_j;
-      g.effective_radius = effective_radius;
-      g.effective_mass = 1.0 / in.inverse_mass_sum[n];
-      g.stiffness_root = std::sqrt(effective_radius * std::max(overlap, 0.0));
-      BasicContactHistory<PlainVec3> history{get(in.shear, n), PlainVec3::Zero()};
-      if constexpr (kRolling == RollingModel::epsd) history.rolling = get(in.rolling, n);
-      const BasicContactForce<PlainVec3> c =
-          model.template force<kRolling>(in.constants(n), g, dt, history, true);
-      const ContactTorques<PlainVec3> torques = contact_torques(c, lever_i, lever_j);
-      put(out.force, n, c.force);
-      put(out.torque_i, n, torques.on_i);
-      put(out.torque_j, n, torques.on_j);
-      put(out.shear, n, history.shear);
-      if constexpr (kRolling == RollingModel::epsd) put(out.rolling, n, history.rolling);
-      overlap_of[n] = overlap;
-    }
-    for (std::uint32_t n = 0; n < near_count; ++n) {
-      const std::uint32_t k = near[n];
-      const std::uint32_t i = owner[k], j = partner[k];
-      // Rounding can put the root at the reach; two fixed grains never interact.
-      if (overlap_of[n] <= 0 || in.inverse_mass_sum[n] == 0) {
-        if (pl.overlap[k] != 0) separate(k);
-        continue;
+      for (std::uint32_t n = 0; n < parted_count; ++n) separate(parted[n]);
+      const std::uint32_t lanes = (near_count + kLanes - 1) / kLanes * kLanes;
+      // The contacts' inputs, gathered into one array per component, so that the law runs over
+      // them as one vector loop. Entries that are no contact (rounding put the root at the reach,
+      // or both grains are fixed) are evaluated too, harmlessly, and dropped below.
+      for (std::uint32_t n = 0; n < near_count; ++n) {
+        const std::uint32_t k = near[n];
+        const std::uint32_t i = owner[k], j = partner[k];
+        put(in.relative_velocity, n, p_.velocity[i] - p_.velocity[j]);
+        put(in.spin_i, n, p_.angular_velocity[i]);
+        put(in.spin_j, n, p_.angular_velocity[j]);
+        put(in.shear, n, pl.shear[k]);
+        if constexpr (kRolling == RollingModel::epsd) put(in.rolling, n, pl.rolling[k]);
+        in.inverse_mass_sum[n] = p_.inv_mass[i] + p_.inv_mass[j];
+        if (!uniform_pairs) in.put_constants(n, materials_.pair(p_.material[i], p_.material[j]));
       }
-      const Vec3 force = get_vec3(out.force, n);
-      if (advance_springs) {
-        pl.shear[k] = get_vec3(out.shear, n);
-        if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = get_vec3(out.rolling, n);
+      // One contact per vector lane (GCC vectorises this loop by itself: -fopt-info-vec). The law
+      // always advances the springs here and the loop below keeps them only when asked (the forces
+      // are the same either way), so that this loop has no branch on it.
+      double overlap_of[kChunk];
+      for (std::uint32_t n = 0; n < lanes; ++n) {
+        // pair_geometry's work, in plain doubles, from what the sieve and the gather hold (the
+        // radii are not loaded again: loading them measured 4 % slower on the 50k bed).
+        const double reach = near_ri[n] + near_rj[n];
+        const double dist = std::sqrt(near_dist2[n]);
+        const double overlap = reach - dist;
+        const double effective_radius = near_ri[n] * near_rj[n] / reach;
+        const double lever_i = lever_arm(near_ri[n], overlap);
+        const double lever_j = lever_arm(near_rj[n], overlap);
+        const PlainVec3 spin_i = get(in.spin_i, n), spin_j = get(in.spin_j, n);
+        BasicContactGeometry<PlainVec3> g;
+        g.normal = get(in.separation, n) * (1.0 / dist);
+        g.overlap = overlap;
+        g.relative_velocity = get(in.relative_velocity, n);
+        g.surface_spin = lever_i * spin_i + lever_j * spin_j;
+        g.relative_spin = spin_i - spin_j;
+        g.effective_radius = effective_radius;
+        g.effective_mass = 1.0 / in.inverse_mass_sum[n];
+        g.stiffness_root = std::sqrt(effective_radius * std::max(overlap, 0.0));
+        BasicContactHistory<PlainVec3> history{get(in.shear, n), PlainVec3::Zero()};
+        if constexpr (kRolling == RollingModel::epsd) history.rolling = get(in.rolling, n);
+        const BasicContactForce<PlainVec3> c =
+            model.template force<kRolling>(in.constants(n), g, dt, history, true);
+        const ContactTorques<PlainVec3> torques = contact_torques(c, lever_i, lever_j);
+        put(out.force, n, c.force);
+        put(out.torque_i, n, torques.on_i);
+        put(out.torque_j, n, torques.on_j);
+        put(out.shear, n, history.shear);
+        if constexpr (kRolling == RollingModel::epsd) put(out.rolling, n, history.rolling);
+        overlap_of[n] = overlap;
       }
-      pl.force[k] = force;
-      pl.overlap[k] = overlap_of[n];
-      add_share(i, force, get_vec3(out.torque_i, n));
-      add_share(j, -force, get_vec3(out.torque_j, n));
+      for (std::uint32_t n = 0; n < near_count; ++n) {
+        const std::uint32_t k = near[n];
+        const std::uint32_t i = owner[k], j = partner[k];
+        // Rounding can put the root at the reach; two fixed grains never interact.
+        if (overlap_of[n] <= 0 || in.inverse_mass_sum[n] == 0) {
+          if (pl.overlap[k] != 0) separate(k);
+          continue;
+        }
+        const Vec3 force = get_vec3(out.force, n);
+        if (advance_springs) {
+          pl.shear[k] = get_vec3(out.shear, n);
+          if constexpr (kRolling == RollingModel::epsd) pl.rolling[k] = get_vec3(out.rolling, n);
+        }
+        pl.force[k] = force;
+        pl.overlap[k] = overlap_of[n];
+        add_share(i, force, get_vec3(out.torque_i, n));
+        add_share(j, -force, get_vec3(out.torque_j, n));
+      }
     }
-  }
 }
 
 // Once all pair shares of a block's grains are in: their wall contacts, then the block's
@@ -329,6 +339,7 @@ void Engine::block_pair_forces(const Model& model, std::uint32_t block, bool adv
 template <class Model, RollingModel kRolling>
 void Engine::finish_block(const Model& model, std::uint32_t block, bool advance_springs,
                           double& steepest) {
+  if (layout_.is_dormant(block)) return;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     wall_forces<Model, kRolling>(model, walls_[w], wall_lists_[w], blocks_.begin(block),
                                  blocks_.end(block), p_, activity_, materials_, settings_.dt,

@@ -32,7 +32,8 @@ void wall_forces(const Model& model, const Wall& wall, ContactList& list, std::u
   const auto last = std::lower_bound(first, grains.end(), end);
   for (auto entry = first - grains.begin(); entry < last - grains.begin(); ++entry) {
     const std::uint32_t k = grains[entry];
-    if (!activity.awake[k]) continue;  // at rest and apart from the wall since the last step
+    // At rest and apart from the wall since the last step, or frozen (the contact held).
+    if (activity.awake[k] != GrainActivity::kAwake) continue;
     Vec3 normal;
     const double overlap = p.radius[k] - wall.gap(p.position[k], normal);
     if (overlap <= 0 || p.inv_mass[k] == 0) {

@@ -68,6 +68,8 @@ io::Json ImpactProgress::to_json() const {
           {"rest_since", rest_since ? io::Json(*rest_since) : io::Json(nullptr)},
           {"max_depth", max_depth},
           {"contact_speed", contact_speed},
+          {"frozen_sum", frozen_sum},
+          {"frozen_samples", frozen_samples},
           {"samples", samples_json},
           {"snapshots", snapshots_json}};
 }
@@ -83,6 +85,8 @@ ImpactProgress ImpactProgress::from_json(const io::Json& j) {
   if (!j.at("rest_since").is_null()) p.rest_since = j.at("rest_since").get<double>();
   p.max_depth = j.at("max_depth").get<double>();
   p.contact_speed = j.at("contact_speed").get<double>();
+  p.frozen_sum = j.value("frozen_sum", 0.0);  // absent in checkpoints of exact runs before it
+  p.frozen_samples = j.value("frozen_samples", std::uint64_t{0});
   for (const io::Json& s : j.at("samples")) {
     io::TrajectorySample sample;
     sample.time = s.at(0).get<double>();
@@ -129,6 +133,7 @@ std::int64_t launch_projectile(dem::Engine& engine, const ImpactSpec& spec,
                                const BedRegion& region) {
   const ProjectileSpec& projectile = *spec.projectile;
   if (spec.simulation.impact_skin) engine.set_skin(*spec.simulation.impact_skin);
+  engine.set_activity(spec.simulation.activity);
   const dem::ParticleStore& p = engine.particles();
   std::int64_t id = 0;
   for (std::int64_t existing : p.id) id = std::max(id, existing + 1);
@@ -226,6 +231,8 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   std::optional<double> rest_since = resume ? resume->rest_since : std::nullopt;
   bool touched = resume ? resume->touched : false;
   std::uint64_t n = resume ? resume->steps : 0;
+  double frozen_sum = resume ? resume->frozen_sum : 0.0;
+  std::uint64_t frozen_samples = resume ? resume->frozen_samples : 0;
   std::optional<StopReason> stop;
   const bool checkpoints = write_checkpoint && spec.output.checkpoint_interval > 0;
   auto last_checkpoint = Clock::now();
@@ -250,7 +257,11 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
       stop = StopReason::rest;
     else if (t >= spec.simulation.duration - 0.5 * dt)
       stop = StopReason::time_limit;
-    if (n % sample_every == 0 || stop) trajectory.samples.push_back(sample_of(engine, k, t));
+    if (n % sample_every == 0 || stop) {
+      trajectory.samples.push_back(sample_of(engine, k, t));
+      frozen_sum += static_cast<double>(engine.frozen_count());
+      ++frozen_samples;
+    }
     progress.update(t, n);
     if (stop) {
       out.reason = *stop;
@@ -276,6 +287,8 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
     now.rest_since = rest_since;
     now.max_depth = out.max_depth;
     now.contact_speed = out.contact_speed;
+    now.frozen_sum = frozen_sum;
+    now.frozen_samples = frozen_samples;
     now.samples = trajectory.samples;
     now.snapshots = out.snapshots;
     return now;
@@ -303,6 +316,17 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   // How often the grains' neighbor list was rebuilt: the cost that `[neighbor] impact_skin`
   // trades against the pairs a larger skin adds.
   out.stage.details["neighbor_rebuilds"] = engine.neighbor_stats().rebuilds - rebuilds_before;
+  const dem::ActivitySettings& activity = engine.settings().activity;
+  out.stage.details["activity"] = activity.adaptive() ? "adaptive" : "exact";
+  if (activity.adaptive()) {
+    const double grains = engine.grain_count();
+    out.stage.details["frozen_fraction"] =
+        frozen_samples > 0 && grains > 0 ? frozen_sum / frozen_samples / grains : 0.0;
+    out.stage.details["classifications"] = engine.classifications();
+    out.stage.details["activity_quiet_speed"] = activity.quiet_speed;
+    out.stage.details["activity_buffer_layers"] = activity.buffer_layers;
+    out.stage.details["activity_interval"] = activity.interval;
+  }
   progress.end(out.stage.ended_by);
 
   io::TrajectoryMeta& meta = trajectory.meta;

@@ -52,6 +52,9 @@ struct ImpactProgress {
   bool touched = false;               // the projectile has touched a grain
   std::optional<double> rest_since;   // slower than rest_speed since then (stage time)
   double max_depth = 0.0, contact_speed = 0.0;
+  // Adaptive activity: frozen grains summed over the trajectory's samples, and their number.
+  double frozen_sum = 0.0;
+  std::uint64_t frozen_samples = 0;
   std::vector<io::TrajectorySample> samples;
   std::vector<std::pair<double, std::string>> snapshots;
 

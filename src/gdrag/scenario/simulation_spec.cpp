@@ -143,6 +143,31 @@ dem::ContactModelSettings read_contact_model(const io::ConfigTable& t) {
   return s;
 }
 
+// [simulation] activity (default "exact") and the adaptive mode's thresholds. The defaults are
+// assumed (docs/engine.md says what they trade).
+dem::ActivitySettings read_activity(const io::ConfigTable& t) {
+  dem::ActivitySettings a;
+  const std::string mode = t.string_or("activity", "exact");
+  if (mode == "exact")
+    a.mode = dem::ActivityMode::exact;
+  else if (mode == "adaptive")
+    a.mode = dem::ActivityMode::adaptive;
+  else
+    t.fail_at("activity", fmt::format("expected \"exact\" or \"adaptive\", got \"{}\"", mode));
+  a.quiet_speed = t.number_or("activity_quiet_speed", kDefaultQuietSpeed);
+  if (!(a.quiet_speed > 0))
+    t.fail_at("activity_quiet_speed", fmt::format("must be positive (m/s; got {})", a.quiet_speed));
+  const std::int64_t layers = t.integer_or("activity_buffer_layers", kDefaultBufferLayers);
+  if (layers < 0 || layers > 64)
+    t.fail_at("activity_buffer_layers", fmt::format("must be 0 to 64 (got {})", layers));
+  a.buffer_layers = static_cast<std::uint32_t>(layers);
+  const std::int64_t interval = t.integer_or("activity_interval", kDefaultActivityInterval);
+  if (interval < 1 || interval > 1'000'000)
+    t.fail_at("activity_interval", fmt::format("must be 1 to 1000000 steps (got {})", interval));
+  a.interval = static_cast<std::uint32_t>(interval);
+  return a;
+}
+
 dem::CoulombLimit read_coulomb_limit(const io::ConfigTable& t) {
   const std::string name = t.string_or("coulomb_limit", "elastic");
   if (name == "elastic") return dem::CoulombLimit::elastic;
@@ -296,6 +321,7 @@ SimulationSpec read_engine_setup(const io::ConfigDocument& document,
   spec.seed = static_cast<std::uint64_t>(seed);
   spec.engine.rolling = read_rolling_model(simulation);
   spec.engine.contact = read_contact_model(simulation);
+  spec.activity = read_activity(simulation);
   const bool any_rolling =
       std::any_of(materials.begin(), materials.end(),
                   [](const dem::Material& m) { return m.rolling_friction > 0; });
@@ -359,6 +385,7 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
     read_packing_csv(file, mat, materials.material(mat).density, id, spec.particles);
   }
   finish_time_settings(simulation, spec);
+  spec.engine.activity = spec.activity;  // a plain run is adaptive from its start
 
   if (const io::ConfigTable* output = root.optional_table("output")) {
     const std::int64_t every = output->integer_or("particles_every", 0);

@@ -19,6 +19,11 @@ namespace gdrag::scenario {
 inline constexpr double kAutoStepFraction = 0.1;
 inline constexpr double kStableFraction = 0.5;
 
+// [simulation] activity = "adaptive": its defaults, assumed (docs/engine.md).
+inline constexpr double kDefaultQuietSpeed = 0.005;  // m/s
+inline constexpr std::int64_t kDefaultBufferLayers = 2;
+inline constexpr std::int64_t kDefaultActivityInterval = 20;  // steps
+
 struct OutputSpec {
   std::uint64_t particles_every = 0;  // steps between particle frames; 0: first and last only
   // Wall seconds between the run's checkpoints (run.gdck); 0: none. 600 is assumed: at most ten
@@ -38,6 +43,9 @@ struct SimulationSpec {
   // Grains hit at v0 move far faster than a settling or relaxing bed, so a thicker skin saves
   // neighbor-list builds there. Unset: the skin stays.
   std::optional<double> impact_skin;
+  // [simulation] activity and its thresholds: the engine's from the start of a plain run, from
+  // the projectile's launch in an impact (a bed is always prepared exactly).
+  dem::ActivitySettings activity;
   double rayleigh_time = 0.0;  // smallest over the particles, s
   std::string config_hash;     // of the config text
   // Every value of the config by its path (ConfigDocument::values()): a resume compares them.
