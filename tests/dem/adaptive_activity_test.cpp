@@ -40,7 +40,8 @@ TEST(AdaptiveActivity, BelowAnyMotionItGivesExactModesBits) {
   // Half-way the compaction has reached part of the lattice; the rest is frozen.
   EXPECT_GT(adaptive_engine.frozen_count(), 1000u);
   EXPECT_LT(adaptive_engine.frozen_count(), 3000u);
-  EXPECT_GT(adaptive_engine.classifications(), 10u) << "the wakes should have come from triggers";
+  EXPECT_EQ(adaptive_engine.classifications(), 1u) << "only the first is periodic";
+  EXPECT_GT(adaptive_engine.wake_rounds(), 10u) << "the compaction should have woken grains";
   exact.run(1500);
   adaptive_engine.run(1500);
   expect_same_motion(exact.particles(), adaptive_engine.particles());
@@ -89,6 +90,7 @@ TEST(AdaptiveActivity, IsTheSameOnAnyThreadCountAndAfterAResume) {
   EXPECT_GT(one.frozen_count(), 0u);
   EXPECT_EQ(one.frozen_count(), resumed.frozen_count());
   EXPECT_EQ(one.classifications(), resumed.classifications());
+  EXPECT_EQ(one.wake_rounds(), resumed.wake_rounds());
   expect_same_motion(one.particles(), resumed.particles());
 }
 

@@ -2,9 +2,11 @@
 // (see grain_activity.hpp). Everything here is a function of the engine's state alone, taken
 // in grain order, so the result is the same on any number of threads and after a resume.
 #include <algorithm>
+#include <utility>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/dem/engine.hpp"
+#include "gdrag/dem/threads.hpp"
 
 namespace gdrag::dem {
 
@@ -54,41 +56,126 @@ bool Engine::faster_than_quiet(std::uint32_t k) const {
   return v.squaredNorm() > quiet2 || spin_speed * spin_speed > quiet2;
 }
 
-bool Engine::activity_due() const {
-  if (!classified_ || steps_ - classified_at_ >= settings_.activity.interval) return true;
-  for (std::uint32_t k : layout_.frontier)
-    if (faster_than_quiet(k)) return true;
-  for (const LargeList& list : large_lists_)
-    for (std::uint32_t j : list.grain)
-      if (activity_.frozen(j)) return true;
-  return false;
+bool Engine::classification_due() const {
+  return !classified_ || steps_ - classified_at_ >= settings_.activity.interval;
 }
 
+// Between classifications only wakes: around each frontier grain that has become faster than
+// the quiet speed, and around a frozen grain that a large particle's list has taken in.
 void Engine::update_activity() {
-  if (settings_.activity.adaptive() && activity_due()) classify_activity();
+  if (!settings_.activity.adaptive()) return;
+  if (classification_due()) {
+    classify_activity();
+    return;
+  }
+  std::vector<std::uint32_t> seeds;
+  for (const ActivityLayout::Block& block : layout_.blocks)
+    for (std::uint32_t k : block.frontier)
+      if (faster_than_quiet(k)) seeds.push_back(k);
+  for (const LargeList& list : large_lists_)
+    for (std::uint32_t j : list.grain)
+      if (activity_.frozen(j)) seeds.push_back(j);
+  if (!seeds.empty()) wake_around(seeds);
+}
+
+template <class Visit>
+void Engine::for_each_neighbor(std::uint32_t k, Visit&& visit) const {
+  for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q)
+    visit(pairs_.partner[q]);
+  for (std::uint32_t q = layout_.in_start[k]; q < layout_.in_start[k + 1]; ++q)
+    visit(layout_.owner_of[q]);
+}
+
+std::uint32_t Engine::block_of(std::uint32_t grain) const {
+  std::uint32_t lo = 0, hi = blocks_.count() - 1;  // the block b with begin(b) <= grain < end(b)
+  while (lo < hi) {
+    const std::uint32_t mid = lo + (hi - lo + 1) / 2;
+    if (blocks_.begin(mid) <= grain)
+      lo = mid;
+    else
+      hi = mid - 1;
+  }
+  return lo;
+}
+
+// Every grain within buffer_layers neighbors of a seed moves from now on (the set, and so the
+// result, does not depend on the seeds' order); the layout is redone for the blocks whose rows
+// or grains the wakes touch.
+void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
+  ++wake_rounds_;
+  std::vector<std::uint8_t>& seen = layout_.seen;
+  seen.resize(grain_count_, 0);
+  std::vector<std::uint32_t> visited, layer;
+  for (std::uint32_t k : seeds)
+    if (!seen[k]) {
+      seen[k] = 1;
+      layer.push_back(k);
+    }
+  visited = layer;
+  for (std::uint32_t hop = 0; hop < settings_.activity.buffer_layers && !layer.empty(); ++hop) {
+    std::vector<std::uint32_t> next;
+    for (std::uint32_t k : layer)
+      for_each_neighbor(k, [&](std::uint32_t n) {
+        if (!seen[n]) {
+          seen[n] = 1;
+          next.push_back(n);
+        }
+      });
+    visited.insert(visited.end(), next.begin(), next.end());
+    layer = std::move(next);
+  }
+  // A woken grain's row is swept now, and so is the row of each neighbor i < k that holds it.
+  std::vector<std::uint32_t> affected;
+  for (std::uint32_t k : visited) {
+    seen[k] = 0;
+    if (!activity_.frozen(k)) continue;
+    wake(k);
+    --frozen_grains_;
+    layout_.swept[k] = 1;
+    for (std::uint32_t q = layout_.in_start[k]; q < layout_.in_start[k + 1]; ++q)
+      layout_.swept[layout_.owner_of[q]] = 1;
+    affected.push_back(block_of(k));
+    for_each_neighbor(k, [&](std::uint32_t n) { affected.push_back(block_of(n)); });
+  }
+  std::sort(affected.begin(), affected.end());
+  affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
+  const int threads = std::min<int>(threads_for(grain_count_), static_cast<int>(affected.size()));
+  for_each_block(threads, [&](int t) {
+    for (std::size_t a = t; a < affected.size(); a += threads) lay_out_block(affected[a]);
+  });
 }
 
 // Mobile: faster than the quiet speed, or in a large particle's list. The marks spread over the
-// pair list, a layer of neighbors at a time; what stays unmarked freezes, and a frozen grain
-// that is marked wakes.
+// neighbors, a layer at a time; what stays unmarked freezes, and a frozen grain that is marked
+// wakes.
 void Engine::classify_activity() {
   ++classifications_;
   classified_ = true;
   classified_at_ = steps_;
-  std::vector<std::uint8_t> marked(grain_count_, 0);
-  for (std::uint32_t k = 0; k < grain_count_; ++k)
-    marked[k] = !activity_.frozen(k) && faster_than_quiet(k);
+  transpose_pairs();
+  const int threads = threads_for(grain_count_);
+  auto split = [&](int t) {
+    return std::pair<std::uint32_t, std::uint32_t>(
+        static_cast<std::uint32_t>(std::uint64_t{grain_count_} * t / threads),
+        static_cast<std::uint32_t>(std::uint64_t{grain_count_} * (t + 1) / threads));
+  };
+  std::vector<std::uint8_t> marked(grain_count_, 0), spread(grain_count_, 0);
+  for_each_block(threads, [&](int t) {
+    const auto [begin, end] = split(t);
+    for (std::uint32_t k = begin; k < end; ++k)
+      marked[k] = !activity_.frozen(k) && faster_than_quiet(k);
+  });
   for (const LargeList& list : large_lists_)
     for (std::uint32_t j : list.grain) marked[j] = 1;
-  std::vector<std::uint8_t> spread;
   for (std::uint32_t layer = 0; layer < settings_.activity.buffer_layers; ++layer) {
-    spread = marked;
-    for (std::uint32_t i = 0; i < grain_count_; ++i)
-      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
-        const std::uint32_t j = pairs_.partner[q];
-        spread[j] |= marked[i];
-        spread[i] |= marked[j];
+    for_each_block(threads, [&](int t) {
+      const auto [begin, end] = split(t);
+      for (std::uint32_t k = begin; k < end; ++k) {
+        std::uint8_t m = marked[k];
+        for_each_neighbor(k, [&](std::uint32_t n) { m |= marked[n]; });
+        spread[k] = m;
       }
+    });
     std::swap(marked, spread);
   }
   for (std::uint32_t k = 0; k < grain_count_; ++k) {
@@ -101,47 +188,73 @@ void Engine::classify_activity() {
   lay_out_activity();
 }
 
-// A row is swept when its grain moves or it pairs a frozen grain with a moving one; a block is
-// dormant when none of its rows is swept and no swept pair reaches one of its grains (so no
-// share of force is added to them).
+// The pair list seen from the partner, for the neighbors i < j of each grain j; made again only
+// after a rebuild.
+void Engine::transpose_pairs() {
+  if (layout_.transposed_at_rebuild == stats_.rebuilds && !layout_.in_start.empty()) return;
+  layout_.transposed_at_rebuild = stats_.rebuilds;
+  std::vector<std::uint32_t>& start = layout_.in_start;
+  start.assign(grain_count_ + 1, 0);
+  for (std::uint32_t j : pairs_.partner) ++start[j + 1];
+  for (std::uint32_t k = 0; k < grain_count_; ++k) start[k + 1] += start[k];
+  layout_.owner_of.resize(pairs_.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::uint32_t i = 0; i < grain_count_; ++i)
+    for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q)
+      layout_.owner_of[fill[pairs_.partner[q]]++] = i;
+}
+
 void Engine::lay_out_activity() {
-  layout_.clear();
-  if (!settings_.activity.adaptive()) return;
-  std::vector<std::uint8_t> live(grain_count_, 0), reached(grain_count_, 0);
-  for (std::uint32_t i = 0; i < grain_count_; ++i) {
-    const bool frozen_i = activity_.frozen(i);
-    live[i] |= !frozen_i;
-    for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
-      const std::uint32_t j = pairs_.partner[q];
-      if (frozen_i == activity_.frozen(j)) continue;
-      live[i] = 1;
-      layout_.frontier.push_back(frozen_i ? j : i);
-    }
-    if (live[i])
-      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q)
-        reached[pairs_.partner[q]] = 1;
+  if (!settings_.activity.adaptive()) {
+    layout_.clear();
+    return;
   }
-  std::sort(layout_.frontier.begin(), layout_.frontier.end());
-  layout_.frontier.erase(std::unique(layout_.frontier.begin(), layout_.frontier.end()),
-                         layout_.frontier.end());
-  const std::uint32_t blocks = blocks_.count();
-  layout_.segment_start.assign(1, 0);
-  layout_.dormant.assign(blocks, 0);
-  for (std::uint32_t b = 0; b < blocks; ++b) {
-    bool touched = false;
-    for (std::uint32_t i = blocks_.begin(b); i < blocks_.end(b); ++i) {
-      touched |= live[i] | reached[i];
-      if (!live[i] || pairs_.row_start[i] == pairs_.row_start[i + 1]) continue;
-      const std::uint32_t first = pairs_.row_start[i], last = pairs_.row_start[i + 1];
-      if (layout_.segments.size() > layout_.segment_start.back() &&
-          layout_.segments.back().end == first)
-        layout_.segments.back().end = last;  // the row before was swept too: one range
-      else
-        layout_.segments.push_back({first, last});
+  transpose_pairs();
+  layout_.blocks.assign(blocks_.count(), {});
+  layout_.swept.resize(grain_count_);
+  const int threads = threads_for(grain_count_);
+  for_each_block(threads, [&](int t) {
+    const auto begin = static_cast<std::uint32_t>(std::uint64_t{grain_count_} * t / threads);
+    const auto end = static_cast<std::uint32_t>(std::uint64_t{grain_count_} * (t + 1) / threads);
+    for (std::uint32_t i = begin; i < end; ++i) {
+      std::uint8_t swept = !activity_.frozen(i);
+      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1] && !swept; ++q)
+        swept = !activity_.frozen(pairs_.partner[q]);
+      layout_.swept[i] = swept;
     }
-    layout_.segment_start.push_back(static_cast<std::uint32_t>(layout_.segments.size()));
-    layout_.dormant[b] = !touched;
+  });
+  for_each_block(threads, [&](int t) {
+    for (std::uint32_t b = t; b < blocks_.count(); b += threads) lay_out_block(b);
+  });
+}
+
+// A row is swept when its grain moves or it pairs a frozen grain with a moving one; a block is
+// dormant when none of its rows is swept and no swept row reaches one of its grains (so no
+// share of force is added to them).
+void Engine::lay_out_block(std::uint32_t b) {
+  ActivityLayout::Block& out = layout_.blocks[b];
+  out.segments.clear();
+  out.frontier.clear();
+  bool reached = false;
+  for (std::uint32_t i = blocks_.begin(b); i < blocks_.end(b); ++i) {
+    const bool swept = layout_.swept[i];
+    if (!activity_.frozen(i)) {
+      bool by_frozen = false;
+      for_each_neighbor(i, [&](std::uint32_t n) { by_frozen |= activity_.frozen(n); });
+      if (by_frozen) out.frontier.push_back(i);
+    } else if (!reached) {
+      for (std::uint32_t q = layout_.in_start[i]; q < layout_.in_start[i + 1] && !reached; ++q)
+        reached = layout_.swept[layout_.owner_of[q]];
+    }
+    reached |= swept;
+    const std::uint32_t first = pairs_.row_start[i], last = pairs_.row_start[i + 1];
+    if (!swept || first == last) continue;
+    if (!out.segments.empty() && out.segments.back().end == first)
+      out.segments.back().end = last;  // the row before was swept too: one range
+    else
+      out.segments.push_back({first, last});
   }
+  out.dormant = !reached;
 }
 
 }  // namespace gdrag::dem

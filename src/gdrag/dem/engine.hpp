@@ -143,9 +143,11 @@ class Engine {
   std::uint64_t drifts_in_pair_pass() const { return drifts_in_pair_pass_; }
   // Grains skipped by the last step: at rest and free of contacts (see the top of this file).
   std::size_t resting_count() const;
-  // Grains frozen in adaptive mode now, and how often they were classified.
+  // Grains frozen in adaptive mode now, how often they were classified, and how often frozen
+  // grains were woken between classifications.
   std::size_t frozen_count() const { return frozen_grains_; }
   std::uint64_t classifications() const { return classifications_; }
+  std::uint64_t wake_rounds() const { return wake_rounds_; }
   // Force on a particle from the last force evaluation: all of it, or its contacts' share only.
   Vec3 force_on(std::size_t index) const { return p_.force[index]; }
   Vec3 contact_force_on(std::size_t index) const {
@@ -169,15 +171,20 @@ class Engine {
   bool drift_fits_lists() const;
   double large_skin_of(std::uint32_t owner) const;
 
-  // Adaptive activity (adaptive_activity.cpp). Classifies the grains when it is due or a frozen
-  // region must wake; called before the forces.
+  // Adaptive activity (adaptive_activity.cpp), before the forces of each step: a classification
+  // when it is due, else wakes around the grains that have left the quiet.
   void update_activity();
-  bool activity_due() const;
+  bool classification_due() const;
   bool faster_than_quiet(std::uint32_t k) const;
   void classify_activity();
-  // The layout of the pair pass from the frozen flags and the pair list (after each
-  // classification and rebuild).
+  void wake_around(const std::vector<std::uint32_t>& seeds);
+  // The layout of the pair pass (all blocks, or one) from the frozen flags and the pair list.
   void lay_out_activity();
+  void lay_out_block(std::uint32_t block);
+  void transpose_pairs();
+  template <class Visit>
+  void for_each_neighbor(std::uint32_t k, Visit&& visit) const;
+  std::uint32_t block_of(std::uint32_t grain) const;
   void freeze(std::uint32_t k);
   void wake(std::uint32_t k);
   std::optional<MaterialId> shared_grain_material() const;
@@ -277,6 +284,7 @@ class Engine {
   std::uint64_t classified_at_ = 0;  // the step of the last classification
   bool classified_ = false;          // since the mode was set, the engine loaded or initialised
   std::uint64_t classifications_ = 0;
+  std::uint64_t wake_rounds_ = 0;
   std::size_t frozen_grains_ = 0;  // counted at each classification (only then grains freeze)
   std::vector<LargeList> large_lists_;
   std::vector<ContactList> wall_lists_;

@@ -182,6 +182,7 @@ void Engine::save(std::ostream& out) const {
   w.value(classified_at_);
   w.value(classified_);
   w.value(classifications_);
+  w.value(wake_rounds_);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (!out) fail("writing the engine state failed");
 }
@@ -288,6 +289,7 @@ Engine Engine::load(std::istream& in) {
     engine.classified_at_ = r.value<std::uint64_t>();
     engine.classified_ = r.value<bool>();
     engine.classifications_ = r.value<std::uint64_t>();
+    engine.wake_rounds_ = r.value<std::uint64_t>();
   }
   engine.frozen_grains_ = engine.activity_.frozen_count();
   // Not saved, as it changes no result: how the work is shared. The force blocks follow from the

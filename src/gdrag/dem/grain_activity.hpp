@@ -65,24 +65,32 @@ struct GrainActivity {
   }
 };
 
-// Where the pair pass works in adaptive mode, derived from the frozen flags and the pair list
-// (again after every classification and rebuild). Empty in exact mode: every block whole.
+// Where the pair pass works in adaptive mode, derived from the frozen flags and the pair list,
+// block by block (all blocks after a classification or a rebuild, the blocks around woken
+// grains after a wake). Empty in exact mode: every block whole.
 struct ActivityLayout {
   struct PairRange {
     std::uint32_t begin, end;  // pairs [begin, end) of the list
   };
-  // Per block b: the ranges segment_start[b] .. segment_start[b + 1] of `segments`, the rows of
-  // the block that hold a moving grain or a frozen grain's pair with a moving one.
-  std::vector<std::uint32_t> segment_start;
-  std::vector<PairRange> segments;
-  // Per block: nothing in it moves or is touched by a moving grain (skipped whole).
-  std::vector<std::uint8_t> dormant;
-  // Moving grains with a frozen neighbor in the list: the first to carry a disturbance to it.
-  std::vector<std::uint32_t> frontier;
+  struct Block {
+    // The rows that hold a moving grain, or a frozen grain's pair with a moving one.
+    std::vector<PairRange> segments;
+    // Moving grains with a frozen neighbor: the first to carry a disturbance to it.
+    std::vector<std::uint32_t> frontier;
+    // Nothing in the block moves or is reached by a swept pair (skipped whole).
+    bool dormant = false;
+  };
+  std::vector<Block> blocks;
+  // The pair list seen from the partner: grain j is the partner in the pairs of the rows
+  // owner_of[in_start[j]] .. owner_of[in_start[j + 1] - 1] (for the neighbors i < j of j).
+  std::vector<std::uint32_t> in_start, owner_of;
+  std::uint64_t transposed_at_rebuild = ~std::uint64_t{0};
+  std::vector<std::uint8_t> swept;  // per grain: its row is swept (see Block::segments)
+  std::vector<std::uint8_t> seen;   // a wake's search (all zero between wakes)
 
-  bool empty() const { return segment_start.empty(); }
+  bool empty() const { return blocks.empty(); }
   void clear() { *this = {}; }
-  bool is_dormant(std::uint32_t block) const { return !dormant.empty() && dormant[block]; }
+  bool is_dormant(std::uint32_t block) const { return !blocks.empty() && blocks[block].dormant; }
 };
 
 }  // namespace gdrag::dem

@@ -217,8 +217,9 @@ void Engine::block_pair_forces(const Model& model, std::uint32_t block, bool adv
   const ActivityLayout::PairRange* ranges = &whole;
   std::uint32_t range_count = 1;
   if (!layout_.empty()) {
-    ranges = layout_.segments.data() + layout_.segment_start[block];
-    range_count = layout_.segment_start[block + 1] - layout_.segment_start[block];
+    const std::vector<ActivityLayout::PairRange>& segments = layout_.blocks[block].segments;
+    ranges = segments.data();
+    range_count = static_cast<std::uint32_t>(segments.size());
   }
   constexpr std::uint32_t kAhead = 32;
   // The vector loops below run over whole vectors of kLanes contacts; the lanes past a chunk's

@@ -323,6 +323,7 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
     out.stage.details["frozen_fraction"] =
         frozen_samples > 0 && grains > 0 ? frozen_sum / frozen_samples / grains : 0.0;
     out.stage.details["classifications"] = engine.classifications();
+    out.stage.details["wake_rounds"] = engine.wake_rounds();
     out.stage.details["activity_quiet_speed"] = activity.quiet_speed;
     out.stage.details["activity_buffer_layers"] = activity.buffer_layers;
     out.stage.details["activity_interval"] = activity.interval;

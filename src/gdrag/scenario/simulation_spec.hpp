@@ -20,7 +20,7 @@ inline constexpr double kAutoStepFraction = 0.1;
 inline constexpr double kStableFraction = 0.5;
 
 // [simulation] activity = "adaptive": its defaults, assumed (docs/engine.md).
-inline constexpr double kDefaultQuietSpeed = 0.005;  // m/s
+inline constexpr double kDefaultQuietSpeed = 0.01;  // m/s
 inline constexpr std::int64_t kDefaultBufferLayers = 2;
 inline constexpr std::int64_t kDefaultActivityInterval = 20;  // steps
 
