@@ -39,11 +39,13 @@ template <class F, std::size_t... I>
 decltype(auto) with_contact_model(const ContactModelSettings& s, F&& f, std::index_sequence<I...>) {
   using Result = decltype(f(std::declval<const std::tuple_element_t<0, ContactModels>&>()));
   if constexpr (std::is_void_v<Result>) {
-    ((s.index == I ? (f(std::tuple_element_t<I, ContactModels>(s)), true) : false) || ...);
+    // The fold's value is only its short-circuit: the cast says so (clang warns otherwise).
+    (void)((s.index == I ? (f(std::tuple_element_t<I, ContactModels>(s)), true) : false) || ...);
   } else {
     std::optional<Result> out;
-    ((s.index == I ? (out.emplace(f(std::tuple_element_t<I, ContactModels>(s))), true) : false) ||
-     ...);
+    (void)((s.index == I ? (out.emplace(f(std::tuple_element_t<I, ContactModels>(s))), true)
+                         : false) ||
+           ...);
     return std::move(*out);
   }
 }
