@@ -49,6 +49,25 @@ TEST(FitCommand, CommandLineWinsOverTheSidecar) {
   EXPECT_NEAR(io::read_json(dir / "fit.json")["cgd"].get<double>(), 0.6, 0.02);
 }
 
+// --kappa holds κ at any gravity (here at g = 0, where it would be held at 0) and says so.
+TEST(FitCommand, HoldsAGivenKappaAndSaysSo) {
+  test::TempDir dir;
+  const auto csv = write_impact(dir);
+  const auto result = test::run_gdrag(
+      fmt::format("fit {} --kappa 0.05 --out {}", csv.string(), (dir / "fit.json").string()));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("kappa = 0.05 ± 0 N/m (held: --kappa)"));
+  const io::Json json = io::read_json(dir / "fit.json");
+  EXPECT_EQ(json["kappa"], 0.05);
+  EXPECT_EQ(json["kappa_held"], true);
+  EXPECT_EQ(json["kappa_fitted"], false);
+  // The synthetic impact has no depth term: holding one takes drag from γ.
+  EXPECT_LT(json["cgd"].get<double>(), 1.2 - 4 * json["cgd_err"].get<double>());
+  const auto both = test::run_gdrag(fmt::format("fit {} --kappa 0.05 --free-kappa", csv.string()));
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_THAT(both.output, HasSubstr("excludes"));
+}
+
 struct BadInput {
   const char* name;
   std::string csv;        // empty: a valid synthetic trajectory

@@ -42,5 +42,22 @@ TEST(DragFit, RecoversGravityParametersWithKappa) {
   EXPECT_LT(fit.gamma_err, 0.1 * law.gamma);
 }
 
+// κ held at its true value: γ comes out exact on noise-free data (the solver's tolerance), and
+// κ stays where it was put. Held at half of it, γ takes up the missing drag and so comes out
+// larger, which is what a held κ must be able to show.
+TEST(DragFit, HoldsAGivenKappa) {
+  const DragLaw law{kMass, 0.035, 3.0, 9.81};
+  DragFitOptions options;
+  options.held_kappa = law.kappa;
+  const DragFit held = fit_drag_law(exact_data(law, 1.5, 0.0, 1), options);
+  EXPECT_FALSE(held.kappa_fitted);
+  EXPECT_EQ(held.kappa, law.kappa);
+  EXPECT_NEAR(held.gamma, law.gamma, 1e-8);
+  options.held_kappa = 0.5 * law.kappa;
+  const DragFit low = fit_drag_law(exact_data(law, 1.5, 0.0, 1), options);
+  EXPECT_EQ(low.kappa, 0.5 * law.kappa);
+  EXPECT_GT(low.gamma, 1.05 * law.gamma);
+}
+
 }  // namespace
 }  // namespace gdrag::analysis

@@ -147,13 +147,16 @@ Parameters linearised_start(const DragFitData& data, const DragFitOptions& optio
     previous_z = z;
     previous_u = u;
     const auto row = static_cast<Eigen::Index>(i);
+    const double depth_term = 0.5 * (z * z - data.entry_depth * data.entry_depth);
     values(row) = 0.5 * data.mass * u - data.mass * data.gravity * (z - data.entry_depth);
+    if (!options.fit_kappa) values(row) += options.held_kappa * depth_term;
     design(row, 0) = 1.0;
     design(row, 1) = -integral;
-    if (options.fit_kappa) design(row, 2) = -0.5 * (z * z - data.entry_depth * data.entry_depth);
+    if (options.fit_kappa) design(row, 2) = -depth_term;
   }
   const LinearFit fit = weighted_least_squares(design, values);
-  Parameters start{fit.coefficients(1), options.fit_kappa ? fit.coefficients(2) : 0.0,
+  Parameters start{fit.coefficients(1),
+                   options.fit_kappa ? fit.coefficients(2) : options.held_kappa,
                    std::sqrt(std::max(2.0 * fit.coefficients(0) / data.mass, 1e-12))};
   if (!(start.gamma > 0.0))
     start.gamma = options.initial_gamma > 0.0 ? options.initial_gamma : data.mass;

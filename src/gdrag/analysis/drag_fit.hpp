@@ -22,6 +22,7 @@ struct DragFitData {
 
 struct DragFitOptions {
   bool fit_kappa = false;
+  double held_kappa = 0.0;     // N/m: κ when it is not fitted
   double initial_gamma = 0.0;  // > 0: a fallback start when the linearised one fails
   std::size_t bootstrap = 0;   // resamples; 0: none
   std::uint64_t seed = 1;

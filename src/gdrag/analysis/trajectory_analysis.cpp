@@ -72,7 +72,10 @@ TrajectoryAnalysis analyze_trajectory(const io::Trajectory& trajectory,
     data.speed.push_back(a.motion.speed[i]);
   }
   DragFitOptions fit_options;
-  fit_options.fit_kappa = a.gravity >= options.microgravity || options.free_kappa;
+  fit_options.fit_kappa =
+      !options.kappa && (a.gravity >= options.microgravity || options.free_kappa);
+  fit_options.held_kappa = options.kappa.value_or(0.0);
+  a.kappa_held = options.kappa.has_value();
   fit_options.initial_gamma = 1.2 * a.bulk_density * a.area;  // the paper's C_gd ≈ 1.2
   fit_options.bootstrap = options.bootstrap;
   fit_options.seed = options.seed;
@@ -120,6 +123,7 @@ io::Json analysis_to_json(const TrajectoryAnalysis& a) {
                    {"v0", f.v0},
                    {"v0_err", f.v0_err},
                    {"onset_time", a.onset.time}};
+  if (a.kappa_held) json["kappa_held"] = true;  // given with --kappa (absent otherwise)
   json["source"] = a.source;
   json["inputs"] = {{"mass", a.mass},
                     {"diameter", a.diameter},

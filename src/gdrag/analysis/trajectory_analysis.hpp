@@ -27,7 +27,8 @@ struct AnalysisOptions {
   MetaOverrides overrides;
   OnsetOptions onset;
   WindowOptions window;
-  bool free_kappa = false;  // at g = 0 κ is held at 0 unless this is set; at g > 0 it is free
+  bool free_kappa = false;      // at g = 0 κ is held at 0 unless this is set; at g > 0 it is free
+  std::optional<double> kappa;  // N/m: κ held at this value at any gravity instead
   double microgravity = 0.01 * 9.81;  // m/s²: below it the g = 0 law applies (*assumed*)
   std::size_t bootstrap = 0;
   std::uint64_t seed = 1;
@@ -46,6 +47,7 @@ struct TrajectoryAnalysis {
   AnalysisWindow window;
   double entry_depth = 0.0;
   DragFit fit;
+  bool kappa_held = false;          // κ given (AnalysisOptions::kappa), not fitted
   double cgd = 0.0, cgd_err = 0.0;  // γ/(ρ_b A); ρ_b and d taken as exact
   DepthProfile profile;
   StressLine stress;

@@ -26,7 +26,10 @@ void print_summary(const analysis::TrajectoryAnalysis& a) {
   fmt::print("  gamma = {:.5g} ± {:.2g} kg/m   C_gd = {:.4f} ± {:.4f}\n", f.gamma, f.gamma_err,
              a.cgd, a.cgd_err);
   fmt::print("  kappa = {:.5g} ± {:.2g} N/m{}   v0 = {:.4f} ± {:.4f} m/s\n", f.kappa, f.kappa_err,
-             f.kappa_fitted ? "" : " (held: g = 0)", f.v0, f.v0_err);
+             f.kappa_fitted ? ""
+             : a.kappa_held ? " (held: --kappa)"
+                            : " (held: g = 0)",
+             f.v0, f.v0_err);
   fmt::print("  residual rms {:.3g} m/s, R² {:.5f}\n", f.residual_rms, f.r_squared);
   if (f.bootstrap)
     fmt::print("  bootstrap ({} resamples, blocks of {}): gamma ± {:.2g}, C_gd ± {:.4f}\n",
@@ -61,6 +64,9 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--bootstrap", args->options.bootstrap, "block-bootstrap resamples (0: none)");
   cmd->add_option("--seed", args->options.seed, "bootstrap seed");
   cmd->add_flag("--free-kappa", args->options.free_kappa, "fit kappa also at g = 0");
+  cmd->add_option("--kappa", args->options.kappa,
+                  "hold kappa at this value, N/m (e.g. s g~ from the 1 g runs), at any gravity")
+      ->excludes("--free-kappa");
   cmd->add_option("--bins", args->options.profile_bins, "depth bins of the C_gd profile");
   cmd->add_option("--delay", args->options.stress_delay, "s after onset before the stress fit");
   cmd->add_option("--out", args->out, "write the results as JSON (FIT.json)");
