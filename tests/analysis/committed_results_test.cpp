@@ -1,6 +1,7 @@
-// The committed results of the paper's campaign (docs/paper-campaign/) are what `gdrag summarize`
-// makes of the committed runs today. A change to the analysis that moves any number of the table
-// fails here until the table is made again with the command in docs/paper-campaign/README.md.
+// The committed results of the paper's campaign (docs/paper-campaign/) and of the gravity sweep
+// (docs/gravities/) are what `gdrag summarize` makes of the committed runs today. A change to
+// the analysis that moves any number of a table fails here until the table is made again with
+// the command in that folder's README.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -50,15 +51,16 @@ class WorkingDirectory {
   EXPECT_EQ(made.substr(a_end), expected.substr(b_end)) << name << " at its end";
 }
 
-TEST(CommittedResults, SummarizeRebuildsThePaperCampaignsTables) {
-  const std::filesystem::path committed = test::source_dir() / "docs" / "paper-campaign";
+// `gdrag summarize RUNS` made again in a scratch folder gives the tables committed in `folder`.
+void expect_summarize_rebuilds(const std::string& folder, const std::string& runs) {
+  const std::filesystem::path committed = test::source_dir() / folder;
   ASSERT_TRUE(std::filesystem::exists(committed / "summary.csv"));
   test::TempDir dir;
   test::CommandResult result;
   {
     // The committed tables name each run's trajectory relative to the repository's root.
     WorkingDirectory root(test::source_dir());
-    result = test::run_gdrag("summarize docs/paper-campaign/runs/* --no-figures --out '" +
+    result = test::run_gdrag("summarize " + runs + " --no-figures --out '" +
                              (dir / "out").string() + "'");
   }
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -78,6 +80,16 @@ TEST(CommittedResults, SummarizeRebuildsThePaperCampaignsTables) {
     EXPECT_EQ(made, expected) << name;
 #endif
   }
+}
+
+TEST(CommittedResults, SummarizeRebuildsThePaperCampaignsTables) {
+  expect_summarize_rebuilds("docs/paper-campaign", "docs/paper-campaign/runs/*");
+}
+
+// The gravity sweep's table holds its own runs and the paper campaign's P9270 runs (g̃ = 0, 1).
+TEST(CommittedResults, SummarizeRebuildsTheGravitySweepsTables) {
+  expect_summarize_rebuilds("docs/gravities",
+                            "docs/gravities/runs/* docs/paper-campaign/runs/P9270_*");
 }
 
 }  // namespace
