@@ -50,6 +50,17 @@ TEST(EngineState, LoadedEngineContinuesBitIdentically) {
   EXPECT_EQ(resumed.time(), uninterrupted.time());
 }
 
+// An engine saved before its first step (no lists built yet) loads and runs as the original.
+TEST(EngineState, ANeverSteppedEngineLoadsAndRunsAsTheOriginal) {
+  dem::Engine original = test::engine_from_toml(grains_and_projectile());
+  std::stringstream state;
+  original.save(state);
+  dem::Engine loaded = dem::Engine::load(state);
+  original.run(500);
+  loaded.run(500);
+  test::expect_same_motion(original.particles(), loaded.particles());
+}
+
 TEST(EngineState, DamagedOrForeignDataIsRefused) {
   dem::Engine engine = test::engine_from_toml(grains_and_projectile());
   engine.run(10);

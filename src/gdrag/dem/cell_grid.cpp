@@ -86,6 +86,9 @@ void CellGrid::load(ByteReader& in, std::uint32_t layout_version, std::uint32_t 
   const std::uint64_t most = std::uint64_t{1} << 34;
   cell_start_ = in.vector<std::uint32_t>(most);
   order_ = in.vector<std::uint32_t>(most);
+  // Not built yet (an engine saved before its first step): the default grid, nothing binned.
+  if (cell_start_.empty() && order_.empty() && count_ == std::array<std::int64_t, 3>{1, 1, 1})
+    return;
   require(count_[0] > 0 && count_[1] > 0 && count_[2] > 0 && count_[0] < (1 << 21) &&
           count_[1] < (1 << 21) && count_[2] < (1 << 21) &&
           cell_start_.size() == static_cast<std::size_t>(count_[0] * count_[1] * count_[2] + 1));

@@ -37,6 +37,7 @@ class CellGrid {
   // Cells along the grid's axis a (0 fastest).
   std::int64_t count(int a) const { return count_[a]; }
   double cell_size() const { return cell_size_; }
+  bool built() const { return !cell_start_.empty(); }  // false until the first bin()
 
   // visit(grain) for every grain binned in the cells that the box x ± reach touches (a box
   // beyond the grid's edge: its outer cells, which hold the grains beyond it).

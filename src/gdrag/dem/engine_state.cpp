@@ -244,9 +244,13 @@ Engine Engine::load(std::istream& in) {
   engine.smallest_radius_ = r.value<double>();
   engine.largest_grain_radius_ = r.value<double>();
   engine.bounds_.position_at_build = r.vector<Vec3>(kMaxElements);
-  require(engine.bounds_.position_at_build.size() == engine.grain_count_, "grain lists");
+  // A never-stepped engine has built no lists yet (its first step does).
+  require(engine.bounds_.position_at_build.size() == engine.grain_count_ ||
+              (!engine.initialized_ && engine.bounds_.position_at_build.empty()),
+          "grain lists");
   engine.bounds_.grain_drift = r.value<double>();
   engine.grid_.load(r, version, engine.grain_count_);
+  require(engine.grid_.built() || !engine.initialized_, "cell grid of a stepped engine");
   engine.pairs_.load(r, engine.grain_count_, engine.settings_.rolling == RollingModel::epsd);
   const auto large_count = r.value<std::uint64_t>();
   require(large_count == n - engine.grain_count_, "large particles");
