@@ -48,7 +48,8 @@ struct GrainActivity {
   bool frozen(std::uint32_t k) const { return awake[k] == kFrozen; }
   // Whether the next step kicks grain k (its force then bounds the next drift).
   bool kicked_next(std::uint32_t k) const {
-    return (awake[k] == kAwake) | ((awake[k] == kResting) & (touched[k] != 0));
+    const Flag state = awake[k];
+    return state == kAwake || (state == kResting && touched[k] != 0);
   }
   // The grains are reordered: new index k held old index order[k].
   void permute(const std::vector<std::uint32_t>& order) {
