@@ -9,6 +9,15 @@
 #include "gdrag/dem/threads.hpp"
 
 namespace gdrag::dem {
+namespace {
+
+// Thread t's equal share of the grains [0, grains) in a loop over `threads`.
+std::pair<std::uint32_t, std::uint32_t> thread_share(std::uint32_t grains, int t, int threads) {
+  return {static_cast<std::uint32_t>(std::uint64_t{grains} * t / threads),
+          static_cast<std::uint32_t>(std::uint64_t{grains} * (t + 1) / threads)};
+}
+
+}  // namespace
 
 void Engine::set_activity(const ActivitySettings& activity) {
   if (activity.adaptive()) {
@@ -19,11 +28,15 @@ void Engine::set_activity(const ActivitySettings& activity) {
   settings_.activity = activity;
   classified_ = false;
   if (!activity.adaptive()) {
-    for (std::uint32_t k = 0; k < grain_count_; ++k)
-      if (activity_.frozen(k)) wake(k);
-    frozen_grains_ = 0;
+    wake_every_frozen_grain();
     layout_.clear();
   }
+}
+
+void Engine::wake_every_frozen_grain() {
+  for (std::uint32_t k = 0; k < grain_count_; ++k)
+    if (activity_.frozen(k)) wake(k);
+  frozen_grains_ = 0;
 }
 
 // A frozen grain rests where it is: no velocity, no spin.
@@ -86,18 +99,6 @@ void Engine::for_each_neighbor(std::uint32_t k, Visit&& visit) const {
     visit(layout_.owner_of[q]);
 }
 
-std::uint32_t Engine::block_of(std::uint32_t grain) const {
-  std::uint32_t lo = 0, hi = blocks_.count() - 1;  // the block b with begin(b) <= grain < end(b)
-  while (lo < hi) {
-    const std::uint32_t mid = lo + (hi - lo + 1) / 2;
-    if (blocks_.begin(mid) <= grain)
-      lo = mid;
-    else
-      hi = mid - 1;
-  }
-  return lo;
-}
-
 // Every grain within buffer_layers neighbors of a seed moves from now on (the set, and so the
 // result, does not depend on the seeds' order); the layout is redone for the blocks whose rows
 // or grains the wakes touch.
@@ -134,8 +135,8 @@ void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
     layout_.swept[k] = 1;
     for (std::uint32_t q = layout_.in_start[k]; q < layout_.in_start[k + 1]; ++q)
       layout_.swept[layout_.owner_of[q]] = 1;
-    affected.push_back(block_of(k));
-    for_each_neighbor(k, [&](std::uint32_t n) { affected.push_back(block_of(n)); });
+    affected.push_back(blocks_.block_of(k));
+    for_each_neighbor(k, [&](std::uint32_t n) { affected.push_back(blocks_.block_of(n)); });
   }
   std::sort(affected.begin(), affected.end());
   affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
@@ -154,14 +155,9 @@ void Engine::classify_activity() {
   classified_at_ = steps_;
   transpose_pairs();
   const int threads = threads_for(grain_count_);
-  auto split = [&](int t) {
-    return std::pair<std::uint32_t, std::uint32_t>(
-        static_cast<std::uint32_t>(std::uint64_t{grain_count_} * t / threads),
-        static_cast<std::uint32_t>(std::uint64_t{grain_count_} * (t + 1) / threads));
-  };
   std::vector<std::uint8_t> marked(grain_count_, 0), spread(grain_count_, 0);
   for_each_block(threads, [&](int t) {
-    const auto [begin, end] = split(t);
+    const auto [begin, end] = thread_share(grain_count_, t, threads);
     for (std::uint32_t k = begin; k < end; ++k)
       marked[k] = !activity_.frozen(k) && faster_than_quiet(k);
   });
@@ -169,7 +165,7 @@ void Engine::classify_activity() {
     for (std::uint32_t j : list.grain) marked[j] = 1;
   for (std::uint32_t layer = 0; layer < settings_.activity.buffer_layers; ++layer) {
     for_each_block(threads, [&](int t) {
-      const auto [begin, end] = split(t);
+      const auto [begin, end] = thread_share(grain_count_, t, threads);
       for (std::uint32_t k = begin; k < end; ++k) {
         std::uint8_t m = marked[k];
         for_each_neighbor(k, [&](std::uint32_t n) { m |= marked[n]; });
@@ -214,8 +210,7 @@ void Engine::lay_out_activity() {
   layout_.swept.resize(grain_count_);
   const int threads = threads_for(grain_count_);
   for_each_block(threads, [&](int t) {
-    const auto begin = static_cast<std::uint32_t>(std::uint64_t{grain_count_} * t / threads);
-    const auto end = static_cast<std::uint32_t>(std::uint64_t{grain_count_} * (t + 1) / threads);
+    const auto [begin, end] = thread_share(grain_count_, t, threads);
     for (std::uint32_t i = begin; i < end; ++i) {
       std::uint8_t swept = !activity_.frozen(i);
       for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1] && !swept; ++q)

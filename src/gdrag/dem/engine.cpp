@@ -69,10 +69,8 @@ void Engine::set_gravity(const Vec3& gravity) {
   settings_.gravity = gravity;
   // A resting grain's force holds the old gravity: it must take the next step. A frozen one
   // starts from rest under the new gravity, and the grains are classified again.
-  for (std::uint32_t k = 0; k < grain_count_; ++k)
-    if (activity_.frozen(k)) wake(k);
+  wake_every_frozen_grain();
   activity_.wake_all();
-  frozen_grains_ = 0;
   classified_ = false;
 }
 

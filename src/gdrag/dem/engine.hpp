@@ -184,7 +184,7 @@ class Engine {
   void transpose_pairs();
   template <class Visit>
   void for_each_neighbor(std::uint32_t k, Visit&& visit) const;
-  std::uint32_t block_of(std::uint32_t grain) const;
+  void wake_every_frozen_grain();
   void freeze(std::uint32_t k);
   void wake(std::uint32_t k);
   std::optional<MaterialId> shared_grain_material() const;

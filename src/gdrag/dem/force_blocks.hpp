@@ -4,6 +4,7 @@
 // grains, see the pair pass), and each thread runs one run of consecutive blocks of equal work.
 // Every loop over grains gives a thread the same run, so its data stays in its core's cache.
 // How the blocks are cut and shared changes no result.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +31,12 @@ class ForceBlocks {
   std::uint32_t count() const { return static_cast<std::uint32_t>(start_.size() - 1); }
   std::uint32_t begin(std::uint32_t b) const { return start_[b]; }  // first grain of block b
   std::uint32_t end(std::uint32_t b) const { return start_[b + 1]; }
+  // The block that holds `grain`.
+  std::uint32_t block_of(std::uint32_t grain) const {
+    return static_cast<std::uint32_t>(std::upper_bound(start_.begin(), start_.end(), grain) -
+                                      start_.begin()) -
+           1;
+  }
   int threads() const { return static_cast<int>(thread_start_.size()) - 1; }
   // Thread t runs the blocks [first_of(t), first_of(t + 1)).
   std::uint32_t first_of(int t) const { return thread_start_[t]; }
