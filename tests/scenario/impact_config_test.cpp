@@ -7,6 +7,7 @@
 
 #include "gdrag/core/error.hpp"
 
+#include "gdrag/io/config.hpp"
 #include "gdrag/io/json_file.hpp"
 #include "gdrag/scenario/checkpoint.hpp"
 #include "gdrag/scenario/impact_spec.hpp"
@@ -80,6 +81,26 @@ TEST(ImpactConfig, UnknownKeysAreNamed) {
       fmt::format("run {} --out {}", (dir / "typo.toml").string(), (dir / "out").string()));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("unknown key 'bed.cuont'"));
+}
+
+// The paper's configs are what users copy: each must read, and each says which activity mode it
+// uses (their committed results are exact-mode runs).
+TEST(ImpactConfig, ThePapersConfigsReadAndSayWhichActivityModeTheyUse) {
+  int configs = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(test::source_dir() / "examples/paper")) {
+    if (entry.path().extension() != ".toml") continue;
+    const io::ConfigDocument document = io::ConfigDocument::load(entry.path());
+    if (document.root().has("campaign")) continue;  // a campaign names one of these as its base
+    SCOPED_TRACE(entry.path().filename().string());
+    ASSERT_TRUE(is_impact_config(document));
+    const ImpactSpec spec = read_impact_spec(document);
+    document.root().reject_unknown_keys();
+    EXPECT_EQ(document.values().count("simulation.activity"), 1u);
+    EXPECT_EQ(spec.simulation.activity.mode, dem::ActivityMode::exact);
+    ++configs;
+  }
+  EXPECT_GE(configs, 8);
 }
 
 TEST(ImpactConfig, GdragRunWritesTheOutputsAndGdragBenchTimesTheImpact) {
