@@ -5,8 +5,8 @@ For every finished run of examples/paper/sensitivity.toml and sensitivity-1g.tom
 this archives the run into DOCS/runs/NAME (scripts/archive-run.sh: summary.json, run.json,
 every 2nd trajectory row, FIT.json), measures the cavity cone on the snapshot where the
 projectile's centre is nearest 100 mm below the surface (`gdrag cavity`, into DOCS/cavity/NAME),
-and writes DOCS/table.md, DOCS/table.csv and DOCS/fig_sensitivity.png/.svg: C_gd, the stress
-slope, φ and ρ_b at launch and the cone angle of each variant beside its baseline (the
+and, from every run archived in DOCS/runs (so also where out/ is gone), writes DOCS/table.md,
+DOCS/table.csv and DOCS/fig_sensitivity.png/.svg: C_gd, the stress slope, φ and ρ_b at launch and the cone angle of each variant beside its baseline (the
 campaign's own `baseline` bed at g = 0; the paper campaign's P9270_g1_v1.50 at 1 g).
 
     examples/paper/sensitivity_report.py [--runs out/sensitivity/runs] [--docs docs/sensitivity]
@@ -21,10 +21,9 @@ import os
 import subprocess
 import sys
 import tempfile
-import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
+from report_runs import REPO, DEFAULT_GDRAG, archive, cone_of, measure_cone, text
 
 # What each bed changes from the presets (examples/paper/sensitivity*.toml), in table order.
 VARIANTS = {
@@ -49,63 +48,10 @@ PAPER_CGD = 1.22  # the paper's simulated C_gd at g = 0 (reference §1)
 CONE_DEPTH = 0.100  # m of the projectile's centre below the surface where the cone is measured
 
 
-def run(command, **kwargs):
-    done = subprocess.run([str(c) for c in command], text=True, capture_output=True, **kwargs)
-    if done.returncode != 0:
-        sys.exit(f"sensitivity_report: {' '.join(map(str, command))} failed:\n{done.stderr}")
-    return done
-
-
-def bed_of(name):
-    """"mu0.8_g1_v1.50" -> ("mu0.8", 1.0)."""
-    stem = name.rsplit("_v", 1)[0]
-    bed, gravity = stem.rsplit("_g", 1)
-    return bed, float(gravity)
-
-
-def snapshot_for_cone(run_dir):
-    """The snapshot where the projectile's centre is nearest CONE_DEPTH below the surface."""
-    pvd = run_dir / "impact.pvd"
-    if not pvd.exists():
-        return None
-    frames = [(float(d.get("timestep")), run_dir / d.get("file"))
-              for d in ElementTree.parse(pvd).getroot().iter("DataSet")]
-    with open(run_dir / "trajectory.csv") as f:
-        rows = [(float(r["time"]), float(r["z"])) for r in csv.DictReader(f)]
-    meta = json.loads((run_dir / "trajectory.json").read_text())
-    target = meta["surface_z"] - CONE_DEPTH
-
-    def centre_at(t):  # the series' times, like the trajectory's, start at the launch
-        return min(rows, key=lambda r: abs(r[0] - t))[1]
-
-    return min(frames, key=lambda f: abs(centre_at(f[0]) - target))[1]
-
-
-def archive(run_dir, dest, gdrag):
-    if not dest.exists():
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        run([REPO / "scripts" / "archive-run.sh", run_dir, dest], env={**os.environ, "GDRAG": str(gdrag)})
-
-
-def measure_cone(run_dir, dest, gdrag):
-    out = dest / "cavity.json"
-    if out.exists():
-        return json.loads(out.read_text())
-    snapshot = snapshot_for_cone(run_dir)
-    if snapshot is None:
-        return None
-    dest.mkdir(parents=True, exist_ok=True)
-    # From the repository root, so that cavity.json names the snapshot by a relative path.
-    run([gdrag, "cavity", os.path.relpath(snapshot, REPO), "--out", os.path.relpath(dest, REPO)],
-        cwd=REPO)
-    return json.loads(out.read_text())
-
-
 def row_of(archived, cavity):
     fit = json.loads((archived / "FIT.json").read_text())
     summary = json.loads((archived / "summary.json").read_text())
-    cone = cavity["snapshots"][0]["cone"] if cavity else None
-    valid = cone is not None and cone.get("valid")
+    cone_deg, cone_err_deg = cone_of(cavity)
     stress = fit["stress"]["through_zero"]
     return {
         "run": archived.name,
@@ -115,13 +61,9 @@ def row_of(archived, cavity):
         "stress_slope_err": stress["slope_err"] if stress else math.nan,
         "packing_fraction": summary["bed"]["packing_fraction"],
         "bulk_density": summary["bed"]["bulk_density"],
-        "cone_deg": cone["opening_angle_deg"] if valid else math.nan,
-        "cone_err_deg": cone["opening_angle_error_deg"] if valid else math.nan,
+        "cone_deg": cone_deg,
+        "cone_err_deg": cone_err_deg,
     }
-
-
-def text(value, digits=3):
-    return "–" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
 
 
 def main():
@@ -129,23 +71,23 @@ def main():
     parser.add_argument("--runs", type=Path, default=REPO / "out" / "sensitivity" / "runs")
     parser.add_argument("--docs", type=Path, default=REPO / "docs" / "sensitivity")
     parser.add_argument("--gdrag", type=Path,
-                        default=REPO / "build" / "release" / "src" / "gdrag" / "cli" / "gdrag")
+                        default=DEFAULT_GDRAG)
     args = parser.parse_args()
     docs, gdrag = args.docs.resolve(), args.gdrag.resolve()
-    rows = {}
+    # Newly finished runs are archived first; the table is made from every archived run, so
+    # that it can be made again where out/ is gone.
     for run_dir in sorted(args.runs.iterdir()) if args.runs.exists() else []:
-        if not (run_dir / "summary.json").exists():
-            continue
-        archive(run_dir, docs / "runs" / run_dir.name, gdrag)
-        cavity = measure_cone(run_dir, docs / "cavity" / run_dir.name, gdrag)
-        rows[run_dir.name] = row_of(docs / "runs" / run_dir.name, cavity)
+        if (run_dir / "summary.json").exists():
+            archive(run_dir, docs / "runs" / run_dir.name, gdrag)
+    rows = {}
+    for archived in sorted((docs / "runs").iterdir()) if (docs / "runs").exists() else []:
+        cavity = measure_cone(args.runs / archived.name, docs / "cavity" / archived.name, gdrag,
+                              CONE_DEPTH)
+        rows[archived.name] = row_of(archived, cavity)
     # The 1 g baseline is the paper campaign's run (same bed and protocol); its cone is measured
     # here when its snapshots are still at hand.
     paper_run = REPO / "out" / "paper-campaign" / "runs" / "P9270_g1_v1.50"
-    g1_cavity = docs / "cavity" / "P9270_g1_v1.50"
-    cavity = (measure_cone(paper_run, g1_cavity, gdrag) if paper_run.exists() else
-              json.loads((g1_cavity / "cavity.json").read_text())
-              if (g1_cavity / "cavity.json").exists() else None)
+    cavity = measure_cone(paper_run, docs / "cavity" / "P9270_g1_v1.50", gdrag, CONE_DEPTH)
     rows["paper:P9270_g1_v1.50"] = row_of(REPO / "docs" / "paper-campaign" / "runs" /
                                           "P9270_g1_v1.50", cavity)
 
