@@ -39,11 +39,14 @@ VARIANTS = {
     "dt-half": "time steps halved",
     "e0.3-prep-dt-half": "e = 0.3, settling and relaxation step halved",
     "mu0.8-prep-dt-half": "μ = 0.8, settling and relaxation step halved",
+    "seed2": "presets, another random deposition (seed 2)",
+    "seed3": "presets, another random deposition (seed 3)",
 }
 SHORT = {"baseline": "presets", "mu0.3": "μ 0.3", "mu0.8": "μ 0.8", "rolling0.1": "μ_r 0.1",
          "E1MPa": "E 1 MPa", "E20MPa": "E 20 MPa", "e0.3": "e 0.3", "e0.5": "e 0.5",
          "prepared-g0.1": "prepared at 0.1 g", "dt-half": "dt / 2",
-         "e0.3-prep-dt-half": "e 0.3, prep. dt / 2", "mu0.8-prep-dt-half": "μ 0.8, prep. dt / 2"}
+         "e0.3-prep-dt-half": "e 0.3, prep. dt / 2", "mu0.8-prep-dt-half": "μ 0.8, prep. dt / 2",
+         "seed2": "seed 2", "seed3": "seed 3"}
 PAPER_CGD = 1.22  # the paper's simulated C_gd at g = 0 (reference §1)
 CONE_DEPTH = 0.100  # m of the projectile's centre below the surface where the cone is measured
 
