@@ -28,6 +28,16 @@ struct Campaign {
   CampaignOutcome execute() { return execute_campaign(plan, runner, spec.summary, log); }
 };
 
+template <class Call>
+std::string error_of(Call&& call) {
+  try {
+    call();
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
 int total(const std::map<std::string, int>& counts) {
   int sum = 0;
   for (const auto& [name, n] : counts) sum += n;
@@ -91,6 +101,44 @@ TEST(Campaign, ResumesKeepingFinishedRunsAndPreparedBeds) {
   EXPECT_EQ(c.runner.ran.count(c.plan.runs[9].label), 1u);
   EXPECT_EQ(resumed.runs_done, 2u);
   EXPECT_EQ(resumed.runs_skipped, 10u);
+}
+
+// On another machine the campaign's folder is gone, but its finished runs are committed
+// elsewhere (as scripts/archive-run.sh leaves them): they are not run again.
+TEST(Campaign, RunsArchivedElsewhereAreNotRunAgainAndTheSummaryReadsThem) {
+  Campaign c;
+  c.execute();
+  const std::filesystem::path archive = c.dir / "archive";
+  std::filesystem::create_directories(archive);
+  for (const RunJob& run : c.plan.runs)
+    std::filesystem::copy(run.dir, archive / run.label, std::filesystem::copy_options::recursive);
+  std::filesystem::remove_all(c.spec.out_dir);
+  std::filesystem::remove_all(archive / c.plan.runs[4].label);  // one was never archived
+  const std::string labels = test::read_text(archive / c.plan.runs[0].label / "run.json");
+  c.runner.ran.clear();
+  adopt_archived_runs(c.plan, {archive});
+  EXPECT_EQ(c.plan.runs[0].results(), archive / c.plan.runs[0].label);
+  EXPECT_TRUE(c.plan.runs[4].archived.empty());
+  const PendingCommands beds = list_pending_beds(c.plan, "/opt/gdrag");  // only the one it needs
+  ASSERT_EQ(beds.lines.size(), 1u);
+  EXPECT_THAT(beds.lines[0], HasSubstr(c.plan.beds[c.plan.runs[4].bed_job].name));
+  const CampaignOutcome outcome = c.execute();
+  EXPECT_TRUE(outcome.failures.empty()) << c.log.str();
+  ASSERT_EQ(c.runner.ran.size(), 1u);
+  EXPECT_EQ(c.runner.ran.count(c.plan.runs[4].label), 1u);
+  EXPECT_EQ(outcome.runs_skipped, 11u);
+  ASSERT_TRUE(outcome.summary);
+  EXPECT_EQ(outcome.summary->runs.size(), 12u);
+  EXPECT_EQ(test::read_text(archive / c.plan.runs[0].label / "run.json"), labels);
+  EXPECT_FALSE(std::filesystem::exists(c.plan.runs[0].dir / "run.json"));
+
+  // A copy made with other settings is refused, by name; so is a folder that does not exist.
+  Campaign other;
+  test::write_text(archive / other.plan.runs[1].label / "run.json", "{\"label\": \"other\"}");
+  EXPECT_THAT(error_of([&] { adopt_archived_runs(other.plan, {archive}); }),
+              HasSubstr(other.plan.runs[1].label + "/run.json was made with other settings"));
+  EXPECT_THAT(error_of([&] { adopt_archived_runs(other.plan, {c.dir / "nowhere"}); }),
+              HasSubstr("--archived"));
 }
 
 TEST(Campaign, OnlyBedsThatPendingRunsNeedArePrepared) {

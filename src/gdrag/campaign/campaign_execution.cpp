@@ -89,7 +89,8 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
       runs.push_back(i);
       continue;
     }
-    write_run_labels(plan.runs[i]);  // labels for runs done elsewhere by --list lines
+    // Labels for runs done elsewhere by --list lines (an archived copy has its own).
+    if (plan.runs[i].archived.empty()) write_run_labels(plan.runs[i]);
     ++outcome.runs_skipped;
   }
   // Only the beds that a pending run needs are prepared.
@@ -145,7 +146,7 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
   if (summary) {
     std::vector<std::filesystem::path> finished;
     for (const RunJob& run : plan.runs)
-      if (is_finished(run)) finished.push_back(run.dir);
+      if (is_finished(run)) finished.push_back(run.results());
     if (finished.empty()) {
       outcome.failures.push_back("no run finished, so there is nothing to summarize");
     } else {
@@ -175,9 +176,13 @@ PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesyste
 
 PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe) {
   for (const BedJob& bed : plan.beds) check_settings(bed.dir / "bed.json", bed.settings);
+  std::vector<bool> needed(plan.beds.size(), false);
+  for (const RunJob& run : plan.runs)
+    if (!is_finished(run)) needed[run.bed_job] = true;
   PendingCommands pending;
-  for (const BedJob& bed : plan.beds) {
-    if (is_prepared(bed)) continue;
+  for (std::size_t i = 0; i < plan.beds.size(); ++i) {
+    const BedJob& bed = plan.beds[i];
+    if (is_prepared(bed) || !needed[i]) continue;
     write_bed_settings(bed);
     pending.lines.push_back(command_line(exe, prepare_arguments(bed)));
     ++pending.beds_missing;

@@ -35,7 +35,7 @@ struct PendingCommands {
 // --list: one command line per pending run. Each run's folder gets its run.json now, so that the
 // labels are there whoever runs the line.
 PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesystem::path& exe);
-// --list-beds: one command line per bed not prepared yet.
+// --list-beds: one command line per bed not prepared yet that a pending run needs.
 PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe);
 
 }  // namespace gdrag::campaign

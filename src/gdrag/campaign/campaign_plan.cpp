@@ -119,15 +119,58 @@ bool is_prepared(const BedJob& bed) {
   return std::filesystem::is_regular_file(bed.checkpoint);
 }
 
-bool is_finished(const RunJob& run) {
-  const std::filesystem::path summary = run.dir / "summary.json";
+namespace {
+
+bool holds_finished_run(const std::filesystem::path& dir) {
+  const std::filesystem::path summary = dir / "summary.json";
   if (!std::filesystem::is_regular_file(summary) ||
-      !std::filesystem::is_regular_file(run.dir / "trajectory.csv"))
+      !std::filesystem::is_regular_file(dir / "trajectory.csv"))
     return false;
   try {
     return io::read_json(summary).is_object();
   } catch (const UserError&) {
     return false;  // cut short: run it again
+  }
+}
+
+}  // namespace
+
+bool is_finished(const RunJob& run) {
+  return !run.archived.empty() || holds_finished_run(run.dir);
+}
+
+void adopt_archived_runs(CampaignPlan& plan, const std::vector<std::filesystem::path>& archives) {
+  for (const std::filesystem::path& archive : archives)
+    if (!std::filesystem::is_directory(archive))
+      fail("--archived {}: no such folder", archive.string());
+  for (RunJob& run : plan.runs) {
+    if (holds_finished_run(run.dir)) continue;  // the campaign's own outputs come first
+    for (const std::filesystem::path& archive : archives) {
+      const std::filesystem::path copy = archive / run.label;
+      if (!holds_finished_run(copy)) continue;
+      if (!std::filesystem::is_regular_file(copy / "run.json"))
+        fail("{}: an archived run needs its run.json, to tell that it is this campaign's",
+             copy.string());
+      // Paths in the labels are relative to where the campaign's folder was: not compared.
+      const auto placeless = [](io::Json labels) {
+        labels.erase("config");
+        labels.erase("from");
+        return labels;
+      };
+      io::Json found;
+      try {
+        found = io::read_json(copy / "run.json");
+      } catch (const UserError& error) {
+        fail("{} (an archived run)", error.what());
+      }
+      if (placeless(found) != placeless(run.labels))
+        fail(
+            "{} was made with other settings than this campaign asks for (found {}, expected "
+            "{}); leave it out of --archived, or remove it to redo the run",
+            (copy / "run.json").string(), found.dump(), run.labels.dump());
+      run.archived = copy;
+      break;
+    }
   }
 }
 

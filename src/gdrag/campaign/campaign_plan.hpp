@@ -38,6 +38,11 @@ struct RunJob {
   std::filesystem::path dir;
   std::vector<std::string> arguments;  // run CONFIG --out ... --from CKPT --threads T --set ...
   io::Json labels;                     // run.json: the labels summarize_runs reads, and settings
+  // A finished copy of this run kept elsewhere (adopt_archived_runs): it counts as done, and
+  // the summary reads it from there. Empty: none.
+  std::filesystem::path archived;
+  // Where the run's finished outputs are: its archived copy, or its folder.
+  const std::filesystem::path& results() const { return archived.empty() ? dir : archived; }
 };
 
 struct CampaignPlan {
@@ -52,9 +57,16 @@ struct CampaignPlan {
 CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads);
 
 // A bed is prepared when its checkpoint exists (written whole by `gdrag prepare`); a run is
-// finished when its summary.json is complete JSON (written last, whole, by `gdrag run`).
+// finished when its summary.json is complete JSON (written last, whole, by `gdrag run`), in its
+// folder or in its archived copy.
 bool is_prepared(const BedJob& bed);
 bool is_finished(const RunJob& run);
+
+// Finished runs kept outside the campaign's folder, such as a repository's committed results
+// (archives/LABEL/, as scripts/archive-run.sh leaves them): a run found finished there, with the
+// run.json this campaign writes, is not run again. UserError when the copy was made with other
+// settings.
+void adopt_archived_runs(CampaignPlan& plan, const std::vector<std::filesystem::path>& archives);
 // The command's arguments for a run: with --resume when an interrupted run left an impact
 // checkpoint in its folder (gdrag run --resume then continues it to the same outputs).
 std::vector<std::string> run_arguments(const RunJob& run);

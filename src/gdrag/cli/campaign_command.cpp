@@ -15,6 +15,7 @@ void add_campaign_command(CLI::App& app) {
     std::string file, out;
     bool list = false, list_beds = false, no_summary = false;
     std::optional<int> jobs, threads;
+    std::vector<std::string> archived;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -30,11 +31,16 @@ void add_campaign_command(CLI::App& app) {
                   "cores)");
   cmd->add_option("--out", o->out, "Output folder (default: the file's campaign.out)");
   cmd->add_flag("--no-summary", o->no_summary, "Skip the cross-run summary");
+  cmd->add_option("--archived", o->archived,
+                  "A folder of finished runs kept elsewhere (e.g. docs/gravities/runs): a run "
+                  "found there with this campaign's run.json is not run again, and the summary "
+                  "reads it from there (repeatable)");
   set_action(*cmd, [o] {
     campaign::CampaignSpec spec = campaign::read_campaign(o->file);
     if (!o->out.empty()) spec.out_dir = std::filesystem::absolute(o->out);
-    const campaign::CampaignPlan plan = campaign::plan_campaign(spec, o->jobs.value_or(spec.jobs),
-                                                                o->threads.value_or(spec.threads));
+    campaign::CampaignPlan plan = campaign::plan_campaign(spec, o->jobs.value_or(spec.jobs),
+                                                          o->threads.value_or(spec.threads));
+    campaign::adopt_archived_runs(plan, {o->archived.begin(), o->archived.end()});
     if (!std::filesystem::is_regular_file(spec.base_config))
       fail("{}: campaign.base: the impact config {} does not exist", o->file,
            spec.base_config.string());
