@@ -105,6 +105,26 @@ TEST(AdaptiveActivity, BackToExactWakesEveryGrain) {
   EXPECT_EQ(engine.frozen_count(), 0u);
 }
 
+// A change of gravity wakes every frozen grain, and the next step's drift, when it runs on its
+// own (not inside the pair pass), moves each of them: the blocks it skipped whole as dormant are
+// dormant no more. A lattice four times as wide has blocks away from the projectile that are.
+TEST(AdaptiveActivity, TheStepAfterAChangeOfGravityDriftsEveryWokenGrain) {
+  Engine engine = resting_lattice_hit(true, adaptive(0.05), 32);
+  engine.allow_drift_in_pair_pass(false);
+  engine.run(500);
+  std::vector<std::pair<std::int64_t, Vec3>> frozen;  // by id: a rebuild may reorder the grains
+  for (std::uint32_t k = 0; k < engine.grain_count(); ++k)
+    if (engine.frozen(k))
+      frozen.emplace_back(engine.particles().id[k], engine.particles().position[k]);
+  ASSERT_GT(frozen.size(), 10000u) << "the lattice away from the projectile should be frozen";
+  engine.set_gravity(Vec3(0, 0, -9.81));
+  engine.run(1);
+  int still = 0;
+  for (const auto& [id, position] : frozen)
+    still += engine.particles().position[engine.index_of(id)] == position;
+  EXPECT_EQ(still, 0) << "of " << frozen.size() << " grains frozen before the change";
+}
+
 TEST(AdaptiveActivity, RefusesThresholdsThatCannotWork) {
   Engine engine = resting_lattice_hit(true);
   EXPECT_THROW(engine.set_activity(adaptive(0.0)), UserError);

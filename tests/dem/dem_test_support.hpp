@@ -81,16 +81,16 @@ inline ImpactRecord watch_impact(dem::Engine& engine, double time_limit) {
   return record;
 }
 
-// A projectile enters a resting lattice at g = 0: 16 × 16 × 12 grains (3072, enough for every loop
-// to run on two threads) 0.04 mm apart, and a sphere eight times their size 0.05 mm above them,
-// moving down at 1.5 m/s.
+// A projectile enters a resting lattice at g = 0: nx × nx × 12 grains (16: 3072, enough for every
+// loop to run on two threads) 0.04 mm apart, and a sphere eight times their size 0.05 mm above
+// them, moving down at 1.5 m/s.
 inline dem::Engine resting_lattice_hit(bool skip_resting = true,
-                                       const dem::ActivitySettings& activity = {}) {
+                                       const dem::ActivitySettings& activity = {}, int nx = 16) {
   using namespace dem;
   const Material epp{"epp", 117, 5e6, 0.3, 0.4, 0.5, 0.0};
   const Material plastic{"plastic", 1200, 2e9, 0.35, 0.4, 0.5, 0.0};
   const double r = 1e-3, spacing = 2.04e-3;
-  const int nx = 16, nz = 12;
+  const int nz = 12;
   ParticleStore p;
   std::int64_t id = 0;
   for (int k = 0; k < nz; ++k)

@@ -37,6 +37,8 @@ void Engine::wake_every_frozen_grain() {
   for (std::uint32_t k = 0; k < grain_count_; ++k)
     if (activity_.frozen(k)) wake(k);
   frozen_grains_ = 0;
+  // Every block has moving grains now; the next classification lays the blocks out anew.
+  for (ActivityLayout::Block& block : layout_.blocks) block.dormant = false;
 }
 
 // A frozen grain rests where it is: no velocity, no spin.

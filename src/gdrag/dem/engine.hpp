@@ -146,6 +146,7 @@ class Engine {
   // Grains frozen in adaptive mode now, how often they were classified, and how often frozen
   // grains were woken between classifications.
   std::size_t frozen_count() const { return frozen_grains_; }
+  bool frozen(std::uint32_t grain) const { return activity_.frozen(grain); }
   std::uint64_t classifications() const { return classifications_; }
   std::uint64_t wake_rounds() const { return wake_rounds_; }
   // Force on a particle from the last force evaluation: all of it, or its contacts' share only.

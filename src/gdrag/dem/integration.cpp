@@ -45,6 +45,8 @@ void Engine::kick_and_drift(bool close_grains) {
   const int threads = threads_for(grain_count_);
   std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0);  // squared, per thread
   for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
+    // A dormant block holds frozen grains that no pair has touched: nothing of theirs changes.
+    if (layout_.is_dormant(blocks_.block_of(begin))) return;
     drift_grains(begin, end, close_grains, farthest[thread], fastest[thread]);
   });
   bounds_.record_drift(farthest, fastest);
