@@ -45,7 +45,7 @@ double round_up(double x) {
 }
 
 // The beds of a summary, one figure panel each: the material label of the groups' runs (their
-// ρ_b when a run has none), in the order of the groups' bulk densities.
+// ρ_b when a run has none), in the order of the groups' bulk densities; in each, its groups by g̃.
 struct BedPanel {
   std::string title;
   std::vector<std::size_t> groups;  // indices into laws.groups
@@ -68,6 +68,11 @@ std::vector<BedPanel> bed_panels(const std::vector<RunRecord>& runs, const Scali
     if (it == panels.end()) it = panels.insert(panels.end(), BedPanel{title, {}});
     it->groups.push_back(k);
   }
+  // Within a panel, the gravities in order: the legend reads from g = 0 up.
+  for (BedPanel& panel : panels)
+    std::stable_sort(panel.groups.begin(), panel.groups.end(), [&](std::size_t a, std::size_t b) {
+      return laws.groups[a].g_tilde < laws.groups[b].g_tilde;
+    });
   return panels;
 }
 
@@ -166,7 +171,7 @@ std::string cgd_script(const std::vector<RunRecord>& runs, const ScalingLaws& la
             {runs[i].analysis->fit.v0, runs[i].analysis->cgd, runs[i].analysis->cgd_err});
       script += io::gnuplot_datablock(fmt::format("g{}", k), rows);
       plots += fmt::format("{}$g{} using 1:2:3 with yerrorbars pt {} ps 1.2 lc {} title {}",
-                           plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1,
+                           plots.empty() ? "" : ", ", k, 5 + 2 * (k % 6), k + 1,
                            io::gnuplot_quote(group_title(g)));
       if (g.g_tilde > 0 && g.inverse_speed)
         plots += fmt::format(
@@ -257,7 +262,7 @@ std::string peak_script(const std::vector<RunRecord>& runs, const ScalingLaws& l
     if (rows.empty()) continue;
     script += io::gnuplot_datablock(fmt::format("p{}", k), rows);
     plots += fmt::format("{}$p{} using 1:2 with points pt {} ps 1.3 lc {} title {}",
-                         plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1,
+                         plots.empty() ? "" : ", ", k, 5 + 2 * (k % 6), k + 1,
                          io::gnuplot_quote(fmt::format("g̃ = {:.3g}", gravities[k])));
   }
   for (std::size_t k = 0; k < laws.peaks.size(); ++k) {
@@ -302,7 +307,7 @@ std::string kappa_script(const ScalingLaws& laws) {
     const std::string name = law.material.empty() ? "" : law.material + ": ";
     plots += fmt::format(
         "{}$k{} using 1:2 with points pt {} ps 1.3 lc {} title {}, {}*x lw 2 lc {} title {}",
-        plots.empty() ? "" : ", ", k, 5 + 2 * (k % 4), k + 1, io::gnuplot_quote(name + "runs"),
+        plots.empty() ? "" : ", ", k, 5 + 2 * (k % 6), k + 1, io::gnuplot_quote(name + "runs"),
         law.line.slope, k + 1,
         io::gnuplot_quote(fmt::format("{}κ = ({:.3f} ± {:.3f} N/m) g̃", name, law.line.slope,
                                       law.line.slope_err)));
