@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """What adaptive activity costs in drag and gains in time: full-size runs, exact against adaptive.
 
-Every finished run under RUNS named CASE_MODE (MODE "exact", "adaptive" or "adaptive-LABEL";
-CASE a paper-campaign run such as P9270_g1_v1.50, from the same relaxed bed in every mode) is
+Every finished run under RUNS named CASE_MODE (MODE "exact", "adaptive", or either with
+"-LABEL" for a variant, such as exact mode with another skin: a round-off realisation that shows
+the spread of exact runs from one bed; CASE a paper-campaign run such as P9270_g1_v1.50, from
+the same relaxed bed in every mode) is
 archived into DOCS/runs/CASE_MODE (scripts/archive-run.sh), fitted again with a block bootstrap
 (FIT-bootstrap.json: the C_gd error that the run-to-run spread is judged by) and, at g = 0, its
 cavity cone measured where the projectile's centre is 100 mm below the surface (DOCS/cavity/).
@@ -31,8 +33,8 @@ BOOTSTRAP = ["--bootstrap", "200", "--seed", "1"]
 def case_and_mode(name):
     """"P9270_g1_v1.50_adaptive-q0.02" -> ("P9270_g1_v1.50", "adaptive-q0.02")."""
     case, mode = name.rsplit("_", 1)
-    if mode != "exact" and not mode.startswith("adaptive"):
-        raise ValueError(name)
+    if mode.split("-", 1)[0] not in ("exact", "adaptive"):
+        raise SystemExit(f"activity_report: {name}: the mode must be exact or adaptive[-LABEL]")
     return case, mode
 
 
@@ -89,7 +91,8 @@ def main():
     if not rows:
         raise SystemExit("activity_report: no finished runs")
     # Exact first in each case: the reference of the others.
-    rows.sort(key=lambda r: (r["case"], r["mode"] != "exact", r["mode"]))
+    rows.sort(key=lambda r: (r["case"], r["mode"] != "exact", not r["mode"].startswith("exact"),
+                             r["mode"]))
     exact = {r["case"]: r for r in rows if r["mode"] == "exact"}
     for r in rows:
         e = exact.get(r["case"])
