@@ -189,7 +189,7 @@ class Engine {
   void freeze(std::uint32_t k);
   void wake(std::uint32_t k);
   std::optional<MaterialId> shared_grain_material() const;
-  // Runs body(thread, begin, end) on the grains of each thread's blocks, threads in parallel.
+  // Runs body(thread, block) on each thread's force blocks, threads in parallel.
   template <class Body>
   void for_grain_blocks(Body&& body);
   void balance_threads();

@@ -43,14 +43,13 @@ class ForceBlocks {
   std::uint64_t balanced_at_step() const { return balanced_at_step_; }
   void add_seconds(std::uint32_t b, double seconds) { seconds_[b] += seconds; }
 
-  // Runs body(thread, begin, end) on the grains of each thread's blocks, threads in parallel,
-  // and times each block.
+  // Runs body(thread, block) on each thread's blocks, threads in parallel, and times each block.
   template <class Body>
   void for_each_run(Body&& body) {
     for_each_block(threads(), [&](int t) {
       for (std::uint32_t b = thread_start_[t]; b < thread_start_[t + 1]; ++b) {
         const double start = omp_get_wtime();
-        body(t, start_[b], start_[b + 1]);
+        body(t, b);
         seconds_[b] += omp_get_wtime() - start;
       }
     });

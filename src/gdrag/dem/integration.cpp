@@ -44,10 +44,10 @@ inline void Engine::close_grain(std::uint32_t k) {
 void Engine::kick_and_drift(bool close_grains) {
   const int threads = threads_for(grain_count_);
   std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0);  // squared, per thread
-  for_grain_blocks([&](int thread, std::uint32_t begin, std::uint32_t end) {
+  for_grain_blocks([&](int thread, std::uint32_t b) {
     // A dormant block holds frozen grains that no pair has touched: nothing of theirs changes.
-    if (layout_.is_dormant(blocks_.block_of(begin))) return;
-    drift_grains(begin, end, close_grains, farthest[thread], fastest[thread]);
+    if (layout_.is_dormant(b)) return;
+    drift_grains(blocks_.begin(b), blocks_.end(b), close_grains, farthest[thread], fastest[thread]);
   });
   bounds_.record_drift(farthest, fastest);
 }
@@ -94,8 +94,8 @@ void Engine::reset_large_forces() {
 }
 
 void Engine::kick_grains() {
-  for_grain_blocks([&](int, std::uint32_t begin, std::uint32_t end) {
-    for (std::uint32_t k = begin; k < end; ++k) close_grain(k);
+  for_grain_blocks([&](int, std::uint32_t b) {
+    for (std::uint32_t k = blocks_.begin(b); k < blocks_.end(b); ++k) close_grain(k);
   });
 }
 
