@@ -72,6 +72,14 @@ void write_run_labels(const RunJob& run) {
   io::write_json(run.dir / "run.json", run.labels);
 }
 
+// Per bed: whether a run still to do starts from it (only those beds are prepared or listed).
+std::vector<bool> beds_needed(const CampaignPlan& plan) {
+  std::vector<bool> needed(plan.beds.size(), false);
+  for (const RunJob& run : plan.runs)
+    if (!is_finished(run)) needed[run.bed_job] = true;
+  return needed;
+}
+
 }  // namespace
 
 CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runner,
@@ -93,9 +101,7 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
     if (plan.runs[i].archived.empty()) write_run_labels(plan.runs[i]);
     ++outcome.runs_skipped;
   }
-  // Only the beds that a pending run needs are prepared.
-  std::vector<bool> needed(plan.beds.size(), false);
-  for (std::size_t i : runs) needed[plan.runs[i].bed_job] = true;
+  const std::vector<bool> needed = beds_needed(plan);
   std::vector<std::size_t> beds;
   for (std::size_t i = 0; i < plan.beds.size(); ++i) {
     if (is_prepared(plan.beds[i]))
@@ -176,9 +182,7 @@ PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesyste
 
 PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe) {
   for (const BedJob& bed : plan.beds) check_settings(bed.dir / "bed.json", bed.settings);
-  std::vector<bool> needed(plan.beds.size(), false);
-  for (const RunJob& run : plan.runs)
-    if (!is_finished(run)) needed[run.bed_job] = true;
+  const std::vector<bool> needed = beds_needed(plan);
   PendingCommands pending;
   for (std::size_t i = 0; i < plan.beds.size(); ++i) {
     const BedJob& bed = plan.beds[i];

@@ -133,6 +133,14 @@ bool holds_finished_run(const std::filesystem::path& dir) {
   }
 }
 
+// A label or settings file that does not match what this campaign asks for: `remedy` says what
+// to do.
+[[noreturn]] void refuse_other_settings(const std::filesystem::path& file, const io::Json& found,
+                                        const io::Json& expected, const char* remedy) {
+  fail("{} was made with other settings than this campaign asks for (found {}, expected {}); {}",
+       file.string(), found.dump(), expected.dump(), remedy);
+}
+
 }  // namespace
 
 bool is_finished(const RunJob& run) {
@@ -164,10 +172,8 @@ void adopt_archived_runs(CampaignPlan& plan, const std::vector<std::filesystem::
         fail("{} (an archived run)", error.what());
       }
       if (placeless(found) != placeless(run.labels))
-        fail(
-            "{} was made with other settings than this campaign asks for (found {}, expected "
-            "{}); leave it out of --archived, or remove it to redo the run",
-            (copy / "run.json").string(), found.dump(), run.labels.dump());
+        refuse_other_settings(copy / "run.json", found, run.labels,
+                              "leave it out of --archived, or remove it to redo the run");
       run.archived = copy;
       break;
     }
@@ -208,10 +214,9 @@ void check_settings(const std::filesystem::path& file, const io::Json& expected)
     return;  // a damaged label file is rewritten
   }
   if (found != expected)
-    fail(
-        "{} was made with other settings than this campaign asks for (found {}, expected {}); "
-        "remove its folder to redo it, or give the campaign another output folder",
-        file.string(), found.dump(), expected.dump());
+    refuse_other_settings(file, found, expected,
+                          "remove its folder to redo it, or give the campaign another output "
+                          "folder");
 }
 
 std::string command_line(const std::filesystem::path& executable,
