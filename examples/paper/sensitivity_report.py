@@ -15,15 +15,15 @@ Python's standard library only; gnuplot draws the figure.
 """
 import argparse
 import csv
+import io
 import json
 import math
 import os
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
-from report_runs import REPO, DEFAULT_GDRAG, archive, cone_of, measure_cone, text
+from report_runs import REPO, DEFAULT_GDRAG, archive, cone_of, measure_cone, replace_file, text
 
 # What each bed changes from the presets (examples/paper/sensitivity*.toml), in table order.
 VARIANTS = {
@@ -112,12 +112,12 @@ def main():
     columns = ["g_tilde", "bed", "change", "run", "cgd", "cgd_err", "cgd_change", "kappa",
                "stress_slope", "stress_slope_err", "packing_fraction", "bulk_density", "cone_deg",
                "cone_err_deg"]
-    with tempfile.NamedTemporaryFile("w", dir=docs, delete=False, newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=columns)
-        writer.writeheader()
-        for r in table:
-            writer.writerow({c: r[c] for c in columns})
-    os.replace(f.name, docs / "table.csv")
+    rows_csv = io.StringIO(newline="")
+    writer = csv.DictWriter(rows_csv, fieldnames=columns)
+    writer.writeheader()
+    for r in table:
+        writer.writerow({c: r[c] for c in columns})
+    replace_file(docs / "table.csv", rows_csv.getvalue())
 
     md = ["| g̃ | change from the presets | C_gd | vs baseline | κ (N/m) | stress slope | φ | "
           "ρ_b (kg/m³) | cone α (°) |", "|---|---|---|---|---|---|---|---|---|"]
@@ -129,9 +129,7 @@ def main():
                   f"{text(r['stress_slope_err'])} | {text(r['packing_fraction'])} | "
                   f"{text(r['bulk_density'], 1)} | {text(r['cone_deg'], 1)} ± "
                   f"{text(r['cone_err_deg'], 1)} |")
-    with tempfile.NamedTemporaryFile("w", dir=docs, delete=False) as f:
-        f.write("\n".join(md) + "\n")
-    os.replace(f.name, docs / "table.md")
+    replace_file(docs / "table.md", "\n".join(md) + "\n")
 
     # The change of C_gd from its baseline, g = 0 and 1 g side by side; at g = 0 a line where the
     # paper's 1.22 would be.
