@@ -1,7 +1,7 @@
-// The committed results of the paper's campaign (docs/paper-campaign/) and of the gravity sweep
-// (docs/gravities/) are what `gdrag summarize` makes of the committed runs today. A change to
-// the analysis that moves any number of a table fails here until the table is made again with
-// the command in that folder's README.
+// The committed results of the paper's campaign (docs/paper-campaign/), of the gravity sweep
+// (docs/gravities/) and of the sensitivity study (docs/sensitivity/) are what `gdrag summarize`
+// makes of the committed runs today. A change to the analysis that moves any number of a table
+// fails here until the table is made again with the command in that folder's README.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -90,6 +90,12 @@ TEST(CommittedResults, SummarizeRebuildsThePaperCampaignsTables) {
 TEST(CommittedResults, SummarizeRebuildsTheGravitySweepsTables) {
   expect_summarize_rebuilds("docs/gravities",
                             "docs/gravities/runs/* docs/paper-campaign/runs/P9270_*");
+}
+
+// The sensitivity study's runs, all at 1.5 m/s: the per-run table and the groups' C_gd (its
+// table of variants against their baselines is examples/paper/sensitivity_report.py's).
+TEST(CommittedResults, SummarizeRebuildsTheSensitivityStudysTables) {
+  expect_summarize_rebuilds("docs/sensitivity", "docs/sensitivity/runs/*");
 }
 
 }  // namespace

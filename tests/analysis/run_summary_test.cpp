@@ -101,6 +101,26 @@ TEST(RunSummary, TheDepthTermAcrossGravitiesIsALineThroughZero) {
   }
 }
 
+// A sensitivity study's runs share one launch speed: their fitted v0 scatter by a few per cent,
+// too little for a law against v0. The mean C_gd per group stays; neither law is fitted.
+TEST(RunSummary, RunsOfOneLaunchSpeedGiveNoLawAgainstV0) {
+  test::TempDir dir;
+  const auto runs = write_runs(
+      dir, {0.0, 1.0}, {1.44, 1.46, 1.48}, [](double, double) { return 1.3; },
+      [](double g_tilde) { return 3.0 * g_tilde; });
+  SummaryOptions options;
+  options.figures = false;
+  const Summary s = summarize_runs(runs, options, dir / "out");
+  ASSERT_EQ(s.laws.groups.size(), 2u);
+  for (const DragGroup& g : s.laws.groups) {
+    EXPECT_EQ(g.runs.size(), 3u);
+    EXPECT_FALSE(g.inverse_speed) << g.g_tilde;
+  }
+  EXPECT_FALSE(s.laws.k);
+  EXPECT_TRUE(s.laws.peaks.empty());
+  ASSERT_TRUE(s.laws.stress_through_zero) << "the stress line does not need a span of speeds";
+}
+
 TEST(RunSummary, AFailedRunIsReportedNotFatal) {
   test::TempDir dir;
   std::vector<std::filesystem::path> runs = write_campaign(dir);

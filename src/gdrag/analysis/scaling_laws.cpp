@@ -13,6 +13,17 @@ double rounded(double value, double step) {
   return std::round(value / step) * step;
 }
 
+// A law against v0 needs three runs whose speeds span at least this ratio: the runs of one
+// launch speed scatter by a few per cent in their fitted v0, and a line through that scatter
+// is noise (a power law through 19 runs at 1.44–1.47 m/s came out as β = 26 ± 15).
+constexpr double kSpeedSpan = 1.2;
+
+bool spans_speeds(const std::vector<double>& v0) {
+  if (v0.size() < 3) return false;
+  const auto [slowest, fastest] = std::minmax_element(v0.begin(), v0.end());
+  return *fastest >= kSpeedSpan * *slowest;
+}
+
 PeakLaw fit_peak_law(double g_tilde, const std::vector<double>& v0,
                      const std::vector<double>& peak_per_density, double reference_speed) {
   // ln(F_p/ρ_b) = ln w + β ln(v0/v_b): a power law as a line in log–log.
@@ -47,11 +58,12 @@ ScalingLaws fit_scaling_laws(const std::vector<RunRecord>& runs, const ScalingOp
   std::vector<double> energy, stress;
   for (const auto& [key, indices] : members) {
     DragGroup group{key.first, key.second, indices, {}, {}, {}, {}};
-    std::vector<double> cgd, cgd_err, inverse_v0, kappa, kappa_err, kappa_scaled;
+    std::vector<double> cgd, cgd_err, v0, inverse_v0, kappa, kappa_err, kappa_scaled;
     for (std::size_t i : indices) {
       const TrajectoryAnalysis& a = *runs[i].analysis;
       cgd.push_back(a.cgd);
       cgd_err.push_back(a.cgd_err);
+      v0.push_back(a.fit.v0);
       inverse_v0.push_back(1.0 / a.fit.v0);
       if (a.fit.kappa_fitted && a.gravity > 0.0) {
         kappa.push_back(a.fit.kappa);
@@ -68,7 +80,7 @@ ScalingLaws fit_scaling_laws(const std::vector<RunRecord>& runs, const ScalingOp
       group.kappa = weighted_mean(kappa);
       group.kappa_scaled = weighted_mean(kappa_scaled);
     }
-    if (!is_microgravity(key.first, options) && indices.size() >= 3) {
+    if (!is_microgravity(key.first, options) && spans_speeds(v0)) {
       std::vector<double> weights;
       for (double e : cgd_err) weights.push_back(1.0 / (e * e));
       group.inverse_speed = fit_line(inverse_v0, cgd, weights);
@@ -118,7 +130,7 @@ ScalingLaws fit_scaling_laws(const std::vector<RunRecord>& runs, const ScalingOp
       v0.push_back(a.fit.v0);
       peak.push_back(a.peak.force / a.bulk_density);
     }
-    if (v0.size() >= 3)
+    if (spans_speeds(v0))
       laws.peaks.push_back(fit_peak_law(g, v0, peak, options.peak_reference_speed));
   }
   return laws;
