@@ -1,7 +1,8 @@
 // The committed results of the paper's campaign (docs/paper-campaign/), of the gravity sweep
-// (docs/gravities/) and of the sensitivity study (docs/sensitivity/) are what `gdrag summarize`
-// makes of the committed runs today. A change to the analysis that moves any number of a table
-// fails here until the table is made again with the command in that folder's README.
+// (docs/gravities/), of the sensitivity study (docs/sensitivity/) and of the campaign in adaptive
+// mode (docs/activity/campaign/) are what `gdrag summarize` makes of the committed runs today. A
+// change to the analysis that moves any number of a table fails here until the table is made again
+// with the command in that folder's README.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -96,6 +97,11 @@ TEST(CommittedResults, SummarizeRebuildsTheGravitySweepsTables) {
 // table of variants against their baselines is examples/paper/sensitivity_report.py's).
 TEST(CommittedResults, SummarizeRebuildsTheSensitivityStudysTables) {
   expect_summarize_rebuilds("docs/sensitivity", "docs/sensitivity/runs/*");
+}
+
+// The paper's campaign run again in adaptive mode (docs/activity/campaign/).
+TEST(CommittedResults, SummarizeRebuildsTheAdaptiveCampaignsTables) {
+  expect_summarize_rebuilds("docs/activity/campaign", "docs/activity/campaign/runs/*");
 }
 
 }  // namespace
