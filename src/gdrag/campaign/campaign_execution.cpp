@@ -72,11 +72,19 @@ void write_run_labels(const RunJob& run) {
   io::write_json(run.dir / "run.json", run.labels);
 }
 
-// Per bed: whether a run still to do starts from it (only those beds are prepared or listed).
-std::vector<bool> beds_needed(const CampaignPlan& plan) {
+// The runs still to do, by index (execute_campaign sorts them out itself, labelling the others).
+std::vector<std::size_t> pending_runs(const CampaignPlan& plan) {
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i)
+    if (!is_finished(plan.runs[i])) pending.push_back(i);
+  return pending;
+}
+
+// Per bed: whether one of the pending runs starts from it (only those beds are prepared or
+// listed).
+std::vector<bool> beds_needed(const CampaignPlan& plan, const std::vector<std::size_t>& pending) {
   std::vector<bool> needed(plan.beds.size(), false);
-  for (const RunJob& run : plan.runs)
-    if (!is_finished(run)) needed[run.bed_job] = true;
+  for (std::size_t i : pending) needed[plan.runs[i].bed_job] = true;
   return needed;
 }
 
@@ -101,7 +109,7 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
     if (plan.runs[i].archived.empty()) write_run_labels(plan.runs[i]);
     ++outcome.runs_skipped;
   }
-  const std::vector<bool> needed = beds_needed(plan);
+  const std::vector<bool> needed = beds_needed(plan, runs);
   std::vector<std::size_t> beds;
   for (std::size_t i = 0; i < plan.beds.size(); ++i) {
     if (is_prepared(plan.beds[i]))
@@ -182,7 +190,7 @@ PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesyste
 
 PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe) {
   for (const BedJob& bed : plan.beds) check_settings(bed.dir / "bed.json", bed.settings);
-  const std::vector<bool> needed = beds_needed(plan);
+  const std::vector<bool> needed = beds_needed(plan, pending_runs(plan));
   PendingCommands pending;
   for (std::size_t i = 0; i < plan.beds.size(); ++i) {
     const BedJob& bed = plan.beds[i];
