@@ -15,13 +15,12 @@ both modes, the laws of both campaigns side by side, and the campaign's wall tim
 Python's standard library only.
 """
 import argparse
-import csv
-import io
 import json
 import math
 from pathlib import Path
 
-from report_runs import REPO, DEFAULT_GDRAG, archive, replace_file, run, text
+from report_runs import (REPO, DEFAULT_GDRAG, archive, impact_stage, relative, replace_file, run,
+                         text, write_csv)
 
 ADAPTIVE_SETTING = 'simulation.activity="adaptive"'
 
@@ -43,20 +42,13 @@ def stress_slope(fit):
     return stress["slope"] if stress else math.nan
 
 
-def relative(value, reference):
-    if reference is None or value is None or math.isnan(reference) or reference == 0:
-        return math.nan
-    return value / reference - 1
-
-
 def percent(change):
     return "" if math.isnan(change) else f" ({100 * change:+.1f} %)"
 
 
 def frozen_fraction(archived):
-    summary = json.loads((archived / "summary.json").read_text())
-    impact = next(s for s in summary["stages"] if s["stage"] == "impact")
-    return impact.get("frozen_fraction", math.nan)
+    return impact_stage(json.loads((archived / "summary.json").read_text())).get(
+        "frozen_fraction", math.nan)
 
 
 def law_lines(exact, adaptive):
@@ -135,12 +127,7 @@ def main():
         r["kappa_change"] = relative(r["kappa_adaptive"], r["kappa_exact"])
         r["stress_slope_change"] = relative(r["stress_slope_adaptive"], r["stress_slope_exact"])
         r["speedup"] = r["wall_exact"] / r["wall_adaptive"]
-    columns = list(rows[0].keys())
-    table = io.StringIO(newline="")
-    writer = csv.DictWriter(table, fieldnames=columns, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    replace_file(docs / "comparison.csv", table.getvalue())
+    write_csv(docs / "comparison.csv", list(rows[0].keys()), rows)
 
     md = ["| run | frozen | C_gd exact → adaptive | κ (N/m) exact → adaptive | "
           "stress slope exact → adaptive | wall exact (shared cores) → adaptive (s) | ratio |",

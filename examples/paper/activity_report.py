@@ -17,14 +17,12 @@ impact's wall time, particle-steps/s and speed-up.
 Python's standard library only.
 """
 import argparse
-import csv
-import io
 import json
 import math
 from pathlib import Path
 
-from report_runs import (REPO, DEFAULT_GDRAG, archive, cone_of, measure_cone, replace_file, run,
-                         text)
+from report_runs import (REPO, DEFAULT_GDRAG, archive, cone_of, impact_stage, measure_cone,
+                         relative, replace_file, run, text, write_csv)
 
 CONE_DEPTH = 0.100  # m below the surface, as the sensitivity study measures its cones
 BOOTSTRAP = ["--bootstrap", "200", "--seed", "1"]
@@ -49,7 +47,7 @@ def row_of(archived, gdrag, cavity):
     fit = json.loads((archived / "FIT.json").read_text())
     boot = bootstrap_fit(archived, gdrag)["bootstrap"]
     summary = json.loads((archived / "summary.json").read_text())
-    impact = next(s for s in summary["stages"] if s["stage"] == "impact")
+    impact = impact_stage(summary)
     stress = fit["stress"]["through_zero"]
     cone_deg, cone_err_deg = cone_of(cavity)
     return {
@@ -65,10 +63,6 @@ def row_of(archived, gdrag, cavity):
         "wall": impact["wall_time"],
         "particle_steps_per_second": impact["particle_steps_per_second"],
     }
-
-
-def relative(value, reference):
-    return value / reference - 1 if reference and not math.isnan(reference) else math.nan
 
 
 def main():
@@ -109,13 +103,8 @@ def main():
                "force_peak", "force_peak_change", "max_depth", "max_depth_change", "impact_time",
                "ended_by", "cone_deg", "cone_err_deg", "wall", "particle_steps_per_second",
                "speedup"]
-    table = io.StringIO(newline="")
-    writer = csv.DictWriter(table, fieldnames=columns, lineterminator="\n")
-    writer.writeheader()
-    for r in rows:
-        writer.writerow({c: r[c] for c in columns})
     docs.mkdir(parents=True, exist_ok=True)
-    replace_file(docs / "table.csv", table.getvalue())
+    write_csv(docs / "table.csv", columns, rows)
 
     def change(r, key):
         return "" if r["mode"] == "exact" else f" ({100 * r[key]:+.1f} %)"

@@ -1,8 +1,9 @@
 """What the paper-campaign reports share: archiving a finished run and measuring its cavity cone.
 
-Imported by sensitivity_report.py and activity_report.py (Python's standard library only).
+Imported by sensitivity_report.py, activity_report.py and activity_campaign_report.py (Python's standard library only).
 """
 import csv
+import io
 import json
 import math
 import os
@@ -76,6 +77,26 @@ def text(value, digits=3):
     """A table cell: the value to `digits` decimals, or a dash where there is none."""
     missing = value is None or (isinstance(value, float) and math.isnan(value))
     return "–" if missing else f"{value:.{digits}f}"
+
+
+def impact_stage(summary):
+    """The impact stage's entry of a run's summary.json."""
+    return next(s for s in summary["stages"] if s["stage"] == "impact")
+
+
+def relative(value, reference):
+    """value / reference − 1, or NaN where there is no reference."""
+    return value / reference - 1 if reference and not math.isnan(reference) else math.nan
+
+
+def write_csv(path, columns, rows):
+    """rows (dicts holding at least `columns`) as CSV, through replace_file."""
+    table = io.StringIO(newline="")
+    writer = csv.DictWriter(table, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({c: r[c] for c in columns})
+    replace_file(path, table.getvalue())
 
 
 def replace_file(path, content):
