@@ -1,5 +1,6 @@
 // Adaptive activity on a prepared bed: a bed at rest under its weight freezes and stays as it
-// is; an impact switches to it at launch and reports it; its keys are checked.
+// is; an impact switches to it at launch, with a quiet speed that follows a slow launch, and
+// reports it; its keys are checked.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -84,6 +85,20 @@ TEST(AdaptiveBed, AnImpactTurnsAdaptiveAtLaunchAndReportsIt) {
   EXPECT_EQ(test::shared_bed().result.impact->stage.details.at("activity"), "exact");
 }
 
+// The quiet speed in force is the config's, or the fraction of the launch speed where that is
+// slower (the suite's impact is launched at 1.5 m/s).
+TEST(AdaptiveBed, TheQuietSpeedFollowsASlowLaunch) {
+  auto quiet_speed_of = [](const std::string& keys) {
+    return activity_at_launch(test::impact_spec_from(with_activity(keys))).quiet_speed;
+  };
+  EXPECT_DOUBLE_EQ(quiet_speed_of("activity_quiet_speed = 0.01\nactivity_quiet_fraction = 0.004"),
+                   0.004 * 1.5);
+  EXPECT_EQ(quiet_speed_of("activity_quiet_speed = 0.005\nactivity_quiet_fraction = 0.004"), 0.005);
+  EXPECT_EQ(quiet_speed_of("activity_quiet_speed = 0.01\nactivity_quiet_fraction = 0"), 0.01);
+  EXPECT_EQ(quiet_speed_of("activity_quiet_speed = 0.01"), 0.01)
+      << "the default fraction must keep 1 cm/s at 1.5 m/s, where it was measured";
+}
+
 TEST(AdaptiveBed, BadActivityKeysAreNamed) {
   auto error_of = [](const std::string& keys) -> std::string {
     try {
@@ -100,7 +115,21 @@ TEST(AdaptiveBed, BadActivityKeysAreNamed) {
   EXPECT_THAT(error_of("activity_buffer_layers = -1"),
               HasSubstr("'simulation.activity_buffer_layers'"));
   EXPECT_THAT(error_of("activity_interval = 0"), HasSubstr("'simulation.activity_interval'"));
+  EXPECT_THAT(error_of("activity_quiet_fraction = -0.1"),
+              HasSubstr("'simulation.activity_quiet_fraction': must be >= 0"));
   EXPECT_EQ(error_of("activity = \"adaptive\""), "(accepted)");
+
+  const std::string plain =
+      "[simulation]\ndt = 1e-5\nduration = 1e-3\nactivity = \"adaptive\"\n"
+      "activity_quiet_fraction = 0.01\n[gravity]\nvector = [0, 0, 0]\n[[materials]]\n"
+      "name = \"pp\"\ndensity = 900\nyoungs_modulus = 5e6\npoisson_ratio = 0.3\n"
+      "restitution = 0.4\nfriction = 0.5\n";
+  try {
+    read_simulation_spec(io::ConfigDocument::parse(plain, "plain.toml"));
+    ADD_FAILURE() << "a plain run accepted activity_quiet_fraction";
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'simulation.activity_quiet_fraction': is read by impact"));
+  }
 }
 
 }  // namespace

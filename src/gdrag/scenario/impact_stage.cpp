@@ -129,11 +129,18 @@ std::string stop_reason_key(StopReason reason) {
   return "";
 }
 
+dem::ActivitySettings activity_at_launch(const ImpactSpec& spec) {
+  dem::ActivitySettings activity = spec.simulation.activity;
+  const double scaled = spec.simulation.quiet_fraction * spec.projectile->v0;
+  if (scaled > 0) activity.quiet_speed = std::min(activity.quiet_speed, scaled);
+  return activity;
+}
+
 std::int64_t launch_projectile(dem::Engine& engine, const ImpactSpec& spec,
                                const BedRegion& region) {
   const ProjectileSpec& projectile = *spec.projectile;
   if (spec.simulation.impact_skin) engine.set_skin(*spec.simulation.impact_skin);
-  engine.set_activity(spec.simulation.activity);
+  engine.set_activity(activity_at_launch(spec));
   const dem::ParticleStore& p = engine.particles();
   std::int64_t id = 0;
   for (std::int64_t existing : p.id) id = std::max(id, existing + 1);
@@ -324,7 +331,8 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
         frozen_samples > 0 && grains > 0 ? frozen_sum / frozen_samples / grains : 0.0;
     out.stage.details["classifications"] = engine.classifications();
     out.stage.details["wake_rounds"] = engine.wake_rounds();
-    out.stage.details["activity_quiet_speed"] = activity.quiet_speed;
+    out.stage.details["activity_quiet_speed"] = activity.quiet_speed;  // the one in force
+    out.stage.details["activity_quiet_fraction"] = spec.simulation.quiet_fraction;
     out.stage.details["activity_buffer_layers"] = activity.buffer_layers;
     out.stage.details["activity_interval"] = activity.interval;
   }

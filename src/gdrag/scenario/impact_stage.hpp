@@ -25,6 +25,10 @@ std::string stop_reason_text(StopReason reason);
 // Short names for summary.json: "rest", "floor", "time_limit".
 std::string stop_reason_key(StopReason reason);
 
+// The activity settings from the launch on: the config's, with the quiet speed at most
+// `quiet_fraction` of the launch speed (a slow impact's disturbance is slow too).
+dem::ActivitySettings activity_at_launch(const ImpactSpec& spec);
+
 // Adds the spec's projectile to the prepared bed, `gap` above the highest grain under it,
 // moving with v0 along its direction (and sets the impact's skin, if any); returns its id.
 std::int64_t launch_projectile(dem::Engine& engine, const ImpactSpec& spec,

@@ -322,6 +322,12 @@ SimulationSpec read_engine_setup(const io::ConfigDocument& document,
   spec.engine.rolling = read_rolling_model(simulation);
   spec.engine.contact = read_contact_model(simulation);
   spec.activity = read_activity(simulation);
+  spec.quiet_fraction = simulation.number_or("activity_quiet_fraction", kDefaultQuietFraction);
+  if (!(spec.quiet_fraction >= 0))
+    simulation.fail_at("activity_quiet_fraction",
+                       fmt::format("must be >= 0 (of the launch speed; 0: activity_quiet_speed "
+                                   "alone; got {})",
+                                   spec.quiet_fraction));
   const bool any_rolling =
       std::any_of(materials.begin(), materials.end(),
                   [](const dem::Material& m) { return m.rolling_friction > 0; });
@@ -385,6 +391,10 @@ SimulationSpec read_simulation_spec(const io::ConfigDocument& document) {
     read_packing_csv(file, mat, materials.material(mat).density, id, spec.particles);
   }
   finish_time_settings(simulation, spec);
+  if (simulation.has("activity_quiet_fraction"))
+    simulation.fail_at("activity_quiet_fraction",
+                       "is read by impact configs only (a fraction of the projectile's launch "
+                       "speed); set activity_quiet_speed");
   spec.engine.activity = spec.activity;  // a plain run is adaptive from its start
 
   if (const io::ConfigTable* output = root.optional_table("output")) {

@@ -21,6 +21,9 @@ inline constexpr double kStableFraction = 0.5;
 
 // [simulation] activity = "adaptive": its defaults, assumed (docs/engine.md).
 inline constexpr double kDefaultQuietSpeed = 0.01;  // m/s
+// Of the launch speed (impact configs): 1.5 m/s keeps the 1 cm/s measured there, a slower impact
+// a quiet speed as much slower as its disturbance is.
+inline constexpr double kDefaultQuietFraction = 0.0067;
 inline constexpr std::int64_t kDefaultBufferLayers = 2;
 inline constexpr std::int64_t kDefaultActivityInterval = 20;  // steps
 
@@ -46,6 +49,9 @@ struct SimulationSpec {
   // [simulation] activity and its thresholds: the engine's from the start of a plain run, from
   // the projectile's launch in an impact (a bed is always prepared exactly).
   dem::ActivitySettings activity;
+  // [simulation] activity_quiet_fraction: an impact's quiet speed is at most this fraction of
+  // its launch speed (0: activity_quiet_speed alone). Plain runs refuse the key.
+  double quiet_fraction = kDefaultQuietFraction;
   double rayleigh_time = 0.0;  // smallest over the particles, s
   std::string config_hash;     // of the config text
   // Every value of the config by its path (ConfigDocument::values()): a resume compares them.
