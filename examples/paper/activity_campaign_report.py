@@ -7,10 +7,13 @@ own beds) gets the exact run's run.json with that setting added, and is archived
 DOCS/runs/LABEL (scripts/archive-run.sh). `gdrag summarize` over the archived runs writes
 DOCS/summary.* and the figures, as for docs/paper-campaign/. From both summaries this writes
 DOCS/comparison.md and DOCS/comparison.csv: each run's C_gd, κ, stress slope and wall time in
-both modes, the laws of both campaigns side by side, and the campaign's wall time.
+both modes, the laws of both campaigns side by side, and the campaign's wall time. Where
+FIXED/LABEL holds the same run made with the quiet speed alone (archived the same way, with
+`simulation.activity_quiet_fraction=0`), its C_gd, κ and wall time join the row.
 
     examples/paper/activity_campaign_report.py [--runs out/paper-campaign-adaptive/runs]
         [--docs docs/activity/campaign] [--exact docs/paper-campaign]
+        [--fixed docs/activity/campaign/fixed-quiet-speed]
         [--gdrag build/release/src/gdrag/cli/gdrag]
 Python's standard library only.
 """
@@ -46,9 +49,22 @@ def percent(change):
     return "" if math.isnan(change) else f" ({100 * change:+.1f} %)"
 
 
-def frozen_fraction(archived):
-    return impact_stage(json.loads((archived / "summary.json").read_text())).get(
-        "frozen_fraction", math.nan)
+def impact_of(archived):
+    return impact_stage(json.loads((archived / "summary.json").read_text()))
+
+
+def stage_detail(archived, key):
+    return impact_of(archived).get(key, math.nan)
+
+
+def fixed_quiet_speed_run(fixed, label):
+    """C_gd, κ and wall time of the run made with the quiet speed alone, or NaNs."""
+    archived = fixed / label
+    if not (archived / "FIT.json").exists():
+        return {"cgd_fixed": math.nan, "kappa_fixed": math.nan, "wall_fixed": math.nan}
+    fit = json.loads((archived / "FIT.json").read_text())
+    return {"cgd_fixed": fit["cgd"], "kappa_fixed": fit["kappa"] if fit["kappa_fitted"] else math.nan,
+            "wall_fixed": impact_of(archived)["wall_time"]}
 
 
 def law_lines(exact, adaptive):
@@ -93,6 +109,8 @@ def main():
     parser.add_argument("--runs", type=Path, default=REPO / "out" / "paper-campaign-adaptive" / "runs")
     parser.add_argument("--docs", type=Path, default=REPO / "docs" / "activity" / "campaign")
     parser.add_argument("--exact", type=Path, default=REPO / "docs" / "paper-campaign")
+    parser.add_argument("--fixed", type=Path,
+                        default=REPO / "docs" / "activity" / "campaign" / "fixed-quiet-speed")
     parser.add_argument("--gdrag", type=Path, default=DEFAULT_GDRAG)
     args = parser.parse_args()
     docs, exact_docs, gdrag = args.docs.resolve(), args.exact.resolve(), args.gdrag.resolve()
@@ -114,7 +132,8 @@ def main():
         e = exact_runs[label]
         rows.append({
             "run": label,
-            "frozen_fraction": frozen_fraction(docs / "runs" / label),
+            "frozen_fraction": stage_detail(docs / "runs" / label, "frozen_fraction"),
+            "quiet_speed": stage_detail(docs / "runs" / label, "activity_quiet_speed"),
             "cgd_exact": e["fit"]["cgd"], "cgd_adaptive": a["fit"]["cgd"],
             "cgd_change": relative(a["fit"]["cgd"], e["fit"]["cgd"]),
             "kappa_exact": e["fit"]["kappa"] if e["fit"]["kappa_fitted"] else math.nan,
@@ -122,25 +141,30 @@ def main():
             "stress_slope_exact": stress_slope(e["fit"]),
             "stress_slope_adaptive": stress_slope(a["fit"]),
             "wall_exact": e["simulation"]["wall_time"], "wall_adaptive": a["simulation"]["wall_time"],
+            **fixed_quiet_speed_run(args.fixed, label),
         })
     for r in rows:
         r["kappa_change"] = relative(r["kappa_adaptive"], r["kappa_exact"])
         r["stress_slope_change"] = relative(r["stress_slope_adaptive"], r["stress_slope_exact"])
         r["speedup"] = r["wall_exact"] / r["wall_adaptive"]
+        r["cgd_fixed_change"] = relative(r["cgd_fixed"], r["cgd_exact"])
     write_csv(docs / "comparison.csv", list(rows[0].keys()), rows)
 
-    md = ["| run | frozen | C_gd exact → adaptive | κ (N/m) exact → adaptive | "
-          "stress slope exact → adaptive | wall exact (shared cores) → adaptive (s) | ratio |",
-          "|---|---|---|---|---|---|---|"]
+    md = ["| run | quiet speed (mm/s) | frozen | C_gd exact → adaptive | κ (N/m) exact → adaptive | "
+          "stress slope exact → adaptive | wall exact (shared cores) → adaptive (s) | ratio | "
+          "C_gd, wall (s) with 1 cm/s alone |",
+          "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         kappa = ("–" if math.isnan(r["kappa_exact"]) else
                  f"{text(r['kappa_exact'], 2)} → {text(r['kappa_adaptive'], 2)}"
                  f"{percent(r['kappa_change'])}")
-        md.append(f"| {r['run']} | {100 * r['frozen_fraction']:.0f} % | "
+        fixed = ("" if math.isnan(r["cgd_fixed"]) else
+                 f"{text(r['cgd_fixed'])}{percent(r['cgd_fixed_change'])}, {text(r['wall_fixed'], 0)}")
+        md.append(f"| {r['run']} | {1000 * r['quiet_speed']:.2f} | {100 * r['frozen_fraction']:.0f} % | "
                   f"{text(r['cgd_exact'])} → {text(r['cgd_adaptive'])}{percent(r['cgd_change'])} | "
                   f"{kappa} | {text(r['stress_slope_exact'])} → {text(r['stress_slope_adaptive'])}"
                   f"{percent(r['stress_slope_change'])} | {text(r['wall_exact'], 0)} → "
-                  f"{text(r['wall_adaptive'], 0)} | {text(r['speedup'], 2)} |")
+                  f"{text(r['wall_adaptive'], 0)} | {text(r['speedup'], 2)} | {fixed} |")
     total_exact = sum(r["wall_exact"] for r in rows)
     total_adaptive = sum(r["wall_adaptive"] for r in rows)
     md += ["", f"The {len(rows)} impacts: {total_exact / 3600:.2f} h exact (the committed campaign, "
