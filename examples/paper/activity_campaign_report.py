@@ -57,6 +57,12 @@ def stage_detail(archived, key):
     return impact_of(archived).get(key, math.nan)
 
 
+def depth_and_duration(archived):
+    """The projectile's deepest point (mm) and the impact stage's simulated time (s)."""
+    summary = json.loads((archived / "summary.json").read_text())
+    return 1000 * summary["impact"]["max_depth"], impact_stage(summary)["simulated_time"]
+
+
 def fixed_quiet_speed_run(fixed, label):
     """C_gd, κ and wall time of the run made with the quiet speed alone, or NaNs."""
     archived = fixed / label
@@ -130,6 +136,8 @@ def main():
     rows = []
     for label, a in adaptive_runs.items():
         e = exact_runs[label]
+        depth_e, duration_e = depth_and_duration(exact_docs / "runs" / label)
+        depth_a, duration_a = depth_and_duration(docs / "runs" / label)
         rows.append({
             "run": label,
             "frozen_fraction": stage_detail(docs / "runs" / label, "frozen_fraction"),
@@ -140,6 +148,8 @@ def main():
             "kappa_adaptive": a["fit"]["kappa"] if a["fit"]["kappa_fitted"] else math.nan,
             "stress_slope_exact": stress_slope(e["fit"]),
             "stress_slope_adaptive": stress_slope(a["fit"]),
+            "depth_exact": depth_e, "depth_adaptive": depth_a,
+            "duration_exact": duration_e, "duration_adaptive": duration_a,
             "wall_exact": e["simulation"]["wall_time"], "wall_adaptive": a["simulation"]["wall_time"],
             **fixed_quiet_speed_run(args.fixed, label),
         })
@@ -151,9 +161,9 @@ def main():
     write_csv(docs / "comparison.csv", list(rows[0].keys()), rows)
 
     md = ["| run | quiet speed (mm/s) | frozen | C_gd exact → adaptive | κ (N/m) exact → adaptive | "
-          "stress slope exact → adaptive | wall exact (shared cores) → adaptive (s) | ratio | "
-          "C_gd, wall (s) with 1 cm/s alone |",
-          "|---|---|---|---|---|---|---|---|---|"]
+          "stress slope exact → adaptive | depth (mm) | impact (s) | "
+          "wall exact (shared cores) → adaptive (s) | ratio | C_gd, wall (s) with 1 cm/s alone |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         kappa = ("–" if math.isnan(r["kappa_exact"]) else
                  f"{text(r['kappa_exact'], 2)} → {text(r['kappa_adaptive'], 2)}"
@@ -163,7 +173,9 @@ def main():
         md.append(f"| {r['run']} | {1000 * r['quiet_speed']:.2f} | {100 * r['frozen_fraction']:.0f} % | "
                   f"{text(r['cgd_exact'])} → {text(r['cgd_adaptive'])}{percent(r['cgd_change'])} | "
                   f"{kappa} | {text(r['stress_slope_exact'])} → {text(r['stress_slope_adaptive'])}"
-                  f"{percent(r['stress_slope_change'])} | {text(r['wall_exact'], 0)} → "
+                  f"{percent(r['stress_slope_change'])} | {text(r['depth_exact'], 1)} → "
+                  f"{text(r['depth_adaptive'], 1)} | {text(r['duration_exact'], 3)} → "
+                  f"{text(r['duration_adaptive'], 3)} | {text(r['wall_exact'], 0)} → "
                   f"{text(r['wall_adaptive'], 0)} | {text(r['speedup'], 2)} | {fixed} |")
     total_exact = sum(r["wall_exact"] for r in rows)
     total_adaptive = sum(r["wall_adaptive"] for r in rows)
