@@ -21,8 +21,8 @@ inline constexpr double kStableFraction = 0.5;
 
 // [simulation] activity = "adaptive": its defaults, assumed (docs/engine.md).
 inline constexpr double kDefaultQuietSpeed = 0.01;  // m/s
-// Of the launch speed (impact configs): 1.5 m/s keeps the 1 cm/s measured there, a slower impact
-// a quiet speed as much slower as its disturbance is.
+// Of the launch speed (impact configs): at 1.5 m/s it keeps the 1 cm/s measured there, and a
+// slower impact gets a quiet speed slower in proportion, as its disturbance is.
 inline constexpr double kDefaultQuietFraction = 0.0067;
 inline constexpr std::int64_t kDefaultBufferLayers = 2;
 inline constexpr std::int64_t kDefaultActivityInterval = 20;  // steps
