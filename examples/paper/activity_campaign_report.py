@@ -49,18 +49,15 @@ def percent(change):
     return "" if math.isnan(change) else f" ({100 * change:+.1f} %)"
 
 
-def impact_of(archived):
-    return impact_stage(json.loads((archived / "summary.json").read_text()))
-
-
-def stage_detail(archived, key):
-    return impact_of(archived).get(key, math.nan)
-
-
-def depth_and_duration(archived):
-    """The projectile's deepest point (mm) and the impact stage's simulated time (s)."""
+def impact_figures(archived):
+    """From a run's summary.json: the impact stage's frozen share, quiet speed in force, wall and
+    simulated time (s), and the projectile's deepest point (mm)."""
     summary = json.loads((archived / "summary.json").read_text())
-    return 1000 * summary["impact"]["max_depth"], impact_stage(summary)["simulated_time"]
+    stage = impact_stage(summary)
+    return {"frozen_fraction": stage.get("frozen_fraction", math.nan),
+            "quiet_speed": stage.get("activity_quiet_speed", math.nan),
+            "wall": stage["wall_time"], "duration": stage["simulated_time"],
+            "depth": 1000 * summary["impact"]["max_depth"]}
 
 
 def fixed_quiet_speed_run(fixed, label):
@@ -70,7 +67,7 @@ def fixed_quiet_speed_run(fixed, label):
         return {"cgd_fixed": math.nan, "kappa_fixed": math.nan, "wall_fixed": math.nan}
     fit = json.loads((archived / "FIT.json").read_text())
     return {"cgd_fixed": fit["cgd"], "kappa_fixed": fit["kappa"] if fit["kappa_fitted"] else math.nan,
-            "wall_fixed": impact_of(archived)["wall_time"]}
+            "wall_fixed": impact_figures(archived)["wall"]}
 
 
 def law_lines(exact, adaptive):
@@ -136,20 +133,19 @@ def main():
     rows = []
     for label, a in adaptive_runs.items():
         e = exact_runs[label]
-        depth_e, duration_e = depth_and_duration(exact_docs / "runs" / label)
-        depth_a, duration_a = depth_and_duration(docs / "runs" / label)
+        fe, fa = impact_figures(exact_docs / "runs" / label), impact_figures(docs / "runs" / label)
         rows.append({
             "run": label,
-            "frozen_fraction": stage_detail(docs / "runs" / label, "frozen_fraction"),
-            "quiet_speed": stage_detail(docs / "runs" / label, "activity_quiet_speed"),
+            "frozen_fraction": fa["frozen_fraction"],
+            "quiet_speed": fa["quiet_speed"],
             "cgd_exact": e["fit"]["cgd"], "cgd_adaptive": a["fit"]["cgd"],
             "cgd_change": relative(a["fit"]["cgd"], e["fit"]["cgd"]),
             "kappa_exact": e["fit"]["kappa"] if e["fit"]["kappa_fitted"] else math.nan,
             "kappa_adaptive": a["fit"]["kappa"] if a["fit"]["kappa_fitted"] else math.nan,
             "stress_slope_exact": stress_slope(e["fit"]),
             "stress_slope_adaptive": stress_slope(a["fit"]),
-            "depth_exact": depth_e, "depth_adaptive": depth_a,
-            "duration_exact": duration_e, "duration_adaptive": duration_a,
+            "depth_exact": fe["depth"], "depth_adaptive": fa["depth"],
+            "duration_exact": fe["duration"], "duration_adaptive": fa["duration"],
             "wall_exact": e["simulation"]["wall_time"], "wall_adaptive": a["simulation"]["wall_time"],
             **fixed_quiet_speed_run(args.fixed, label),
         })

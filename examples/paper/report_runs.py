@@ -1,6 +1,7 @@
 """What the paper-campaign reports share: archiving a finished run and measuring its cavity cone.
 
-Imported by sensitivity_report.py, activity_report.py and activity_campaign_report.py (Python's standard library only).
+Imported by sensitivity_report.py, activity_report.py and activity_campaign_report.py (Python's
+standard library only).
 """
 import csv
 import io
