@@ -168,6 +168,18 @@ dem::ActivitySettings read_activity(const io::ConfigTable& t) {
   return a;
 }
 
+// [simulation] activity_quiet_fraction: the limit an impact's launch speed sets on the quiet
+// speed (SimulationSpec::quiet_fraction).
+double read_quiet_fraction(const io::ConfigTable& t) {
+  const double fraction = t.number_or("activity_quiet_fraction", kDefaultQuietFraction);
+  if (!(fraction >= 0))
+    t.fail_at("activity_quiet_fraction",
+              fmt::format("must be >= 0 (of the launch speed; 0: activity_quiet_speed alone; "
+                          "got {})",
+                          fraction));
+  return fraction;
+}
+
 dem::CoulombLimit read_coulomb_limit(const io::ConfigTable& t) {
   const std::string name = t.string_or("coulomb_limit", "elastic");
   if (name == "elastic") return dem::CoulombLimit::elastic;
@@ -322,12 +334,7 @@ SimulationSpec read_engine_setup(const io::ConfigDocument& document,
   spec.engine.rolling = read_rolling_model(simulation);
   spec.engine.contact = read_contact_model(simulation);
   spec.activity = read_activity(simulation);
-  spec.quiet_fraction = simulation.number_or("activity_quiet_fraction", kDefaultQuietFraction);
-  if (!(spec.quiet_fraction >= 0))
-    simulation.fail_at("activity_quiet_fraction",
-                       fmt::format("must be >= 0 (of the launch speed; 0: activity_quiet_speed "
-                                   "alone; got {})",
-                                   spec.quiet_fraction));
+  spec.quiet_fraction = read_quiet_fraction(simulation);
   const bool any_rolling =
       std::any_of(materials.begin(), materials.end(),
                   [](const dem::Material& m) { return m.rolling_friction > 0; });
