@@ -7,35 +7,19 @@ faster than Q (the larger of the grain's speed and its spin's surface speed, as 
 judges them), and the distance from the projectile's centre within which 90 % of those lie.
 A sharp edge between moving and resting grains shows as a radius that hardly depends on Q.
 
-    examples/paper/speed_shells.py RUN [--quiet 0.002 0.005 0.01] [--every 2]
+    PYTHONPATH=build/release/python examples/paper/speed_shells.py RUN \
+        [--quiet 0.002 0.005 0.01] [--every 2]
 
-Needs NumPy (Debian's python3-numpy).
+Reads the snapshots with the gdrag Python module (built with the project when pybind11 and NumPy
+are found).
 """
 import argparse
 import json
-import re
 from pathlib import Path
 
 import numpy as np
 
-TYPES = {"Float64": "<f8", "Int64": "<i8", "Int32": "<i4"}
-
-
-def read_vtp(path):
-    """The point arrays of a VTK PolyData file with raw appended data, and its TimeValue."""
-    raw = path.read_bytes()
-    marker = raw.index(b'<AppendedData encoding="raw">')
-    head = raw[:marker].decode()
-    data = raw.index(b"_", marker) + 1
-    arrays = {}
-    for tag in re.findall(r"<DataArray [^>]*>", head):
-        attributes = dict(re.findall(r'(\w+)="([^"]*)"', tag))
-        name, components = attributes["Name"], int(attributes.get("NumberOfComponents", 1))
-        start = data + int(attributes["offset"])
-        size = int(np.frombuffer(raw[start:start + 8], "<u8")[0])  # UInt64 header: bytes
-        values = np.frombuffer(raw[start + 8:start + 8 + size], TYPES[attributes["type"]])
-        arrays[name] = values.reshape(-1, components) if components > 1 else values
-    return arrays, float(arrays["TimeValue"][0])
+import gdrag
 
 
 def main():
@@ -51,18 +35,21 @@ def main():
     print(f"| time after launch | {header} |")
     print("|---|" + "---|" * len(args.quiet))
     for path in snapshots:
-        a, time = read_vtp(path)
-        grain = a["kind"] == 0
-        centre = a["Points"][np.flatnonzero(~grain)[0]]
-        speed = np.maximum(np.linalg.norm(a["velocity"], axis=1),
-                           np.linalg.norm(a["angular_velocity"], axis=1) * a["radius"])[grain]
-        distance = np.linalg.norm(a["Points"][grain] - centre, axis=1)
+        snapshot = gdrag.read_snapshot(str(path))
+        p = snapshot["particles"]
+        grain = p["kind"] == 0
+        x = np.column_stack([p["x"], p["y"], p["z"]])
+        v = np.column_stack([p["vx"], p["vy"], p["vz"]])
+        w = np.column_stack([p["wx"], p["wy"], p["wz"]])
+        centre = x[np.flatnonzero(~grain)[0]]
+        speed = np.maximum(np.linalg.norm(v, axis=1), np.linalg.norm(w, axis=1) * p["radius"])[grain]
+        distance = np.linalg.norm(x[grain] - centre, axis=1)
         cells = []
         for q in args.quiet:
             moving = distance[speed > q]
             reach = f"{1000 * np.quantile(moving, 0.9):.0f} mm" if moving.size else "–"
             cells.append(f"{100 * moving.size / grain.sum():.0f} %, {reach}")
-        print(f"| {1000 * (time - launch):.0f} ms | " + " | ".join(cells) + " |")
+        print(f"| {1000 * (snapshot['time'] - launch):.0f} ms | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
