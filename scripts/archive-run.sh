@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Copies a finished impact run into a folder small enough to keep under version control:
-# run.json, summary.json and trajectory.json as they are, trajectory.csv with every EVERY-th row
-# (and the last), and FIT.json from `gdrag fit` of that trajectory, so that `gdrag summarize`
+# run.json, summary.json, trajectory.json and (from gdrag calibrate) outcome.json as they are,
+# trajectory.csv with every EVERY-th row (and the last), and FIT.json from `gdrag fit` of that trajectory, so that `gdrag summarize`
 # over the archived folders gives the table that is archived with them. The rows are thinned
 # evenly: a denser start would weigh the fit towards it (keeping the first 30 ms whole moved
 # the full-scale case's C_gd by 1.2 %). Every 2nd row of 1e-4 s moves C_gd by < 1e-4 and the
@@ -26,7 +26,7 @@ tmp=$(mktemp -d "${dest%/}.tmp.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 
 relative() { sed -e "s|$root/||g" "$1" > "$2"; }
-for f in run.json summary.json trajectory.json; do
+for f in run.json summary.json trajectory.json outcome.json; do
   [[ -f $run/$f ]] && relative "$run/$f" "$tmp/$f"
 done
 awk -v every="$every" '

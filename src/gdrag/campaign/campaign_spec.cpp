@@ -47,8 +47,10 @@ std::string toml_text(const toml::node& node, const io::ConfigTable& table,
   return out.str();
 }
 
-std::vector<io::ConfigOverride> read_overrides(const io::ConfigTable* parent,
-                                               const std::string& key) {
+}  // namespace
+
+std::vector<io::ConfigOverride> read_override_table(const io::ConfigTable* parent,
+                                                    const std::string& key) {
   std::vector<io::ConfigOverride> out;
   if (parent == nullptr) return out;
   const toml::node* node = parent->node(key);
@@ -68,6 +70,8 @@ std::vector<io::ConfigOverride> read_overrides(const io::ConfigTable* parent,
   }
   return out;
 }
+
+namespace {
 
 void require_positive(const std::vector<double>& values, const io::ConfigTable& table,
                       const std::string& key, bool zero_allowed) {
@@ -109,7 +113,7 @@ void read_beds(const io::ConfigTable& root, CampaignSpec& spec) {
     if (!names.insert(variant.name).second)
       bed->fail_at("name", fmt::format("the bed '{}' is defined twice", variant.name));
     variant.material = bed->string_or("material", variant.name);
-    variant.overrides = read_overrides(bed, "set");
+    variant.overrides = read_override_table(bed, "set");
     spec.beds.push_back(std::move(variant));
   }
   if (spec.beds.empty()) spec.beds.push_back({"bed", "", {}});  // the base config's own bed
@@ -150,7 +154,7 @@ CampaignSpec parse_campaign(const std::string& text, const std::filesystem::path
       root.fail_at("keys", error.what());
     }
   }
-  spec.common_overrides = read_overrides(&root, "set");
+  spec.common_overrides = read_override_table(&root, "set");
   read_beds(root, spec);
 
   if (const io::ConfigTable* summary = root.optional_table("summary")) {

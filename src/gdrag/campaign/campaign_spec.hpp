@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gdrag/analysis/run_summary.hpp"
+#include "gdrag/io/config.hpp"
 #include "gdrag/io/config_override.hpp"
 
 namespace gdrag::campaign {
@@ -32,6 +33,11 @@ struct CampaignSpec {
   int threads = 0;  // the whole thread budget; 0: all cores
   analysis::SummaryOptions summary;
 };
+
+// A table of "dotted.key" = value overrides (a campaign's [set], a bed's set = {...}) under
+// `key` of `parent`, as --set takes them; empty when absent. `parent` may be null.
+std::vector<io::ConfigOverride> read_override_table(const io::ConfigTable* parent,
+                                                    const std::string& key);
 
 CampaignSpec read_campaign(const std::filesystem::path& file);
 CampaignSpec parse_campaign(const std::string& text, const std::filesystem::path& file);

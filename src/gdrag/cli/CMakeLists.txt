@@ -5,7 +5,7 @@ list(SORT command_sources)
 gdrag_generate_command_registry(${CMAKE_BINARY_DIR}/generated/gdrag/cli/command_registry.hpp ${command_sources})
 
 set(part_libraries "")
-foreach(part core io dem scenario analysis campaign cg imu vision)
+foreach(part core io dem scenario analysis campaign calibration cg imu vision)
   if(TARGET gdrag_${part})
     list(APPEND part_libraries gdrag_${part})
   endif()
