@@ -1,6 +1,8 @@
 // The fit on synthetic trajectories from the exact drag law: parameters, onset, window, errors.
 #include "gdrag/analysis/trajectory_analysis.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -55,6 +57,47 @@ TEST(TrajectoryAnalysis, ASimulationsOnsetIsItsFirstContact) {
   const TrajectoryAnalysis a = analyze_trajectory(t, {}, "spiky");
   EXPECT_EQ(a.onset.method, "contact");
   EXPECT_EQ(a.onset.time, t.samples[first].time);
+}
+
+// With gravity the engine gives the contact force as the total less m g, and in free flight that
+// leaves the round-off of m g: the committed 1 g runs hold −1.58e-18 N there. No contact can give
+// a force that small; the onset is still the first contact, not the first sample after launch.
+TEST(TrajectoryAnalysis, AOneGImpactsOnsetIsItsFirstContactNotTheRoundOffOfGravity) {
+  SyntheticImpact spec = imu_like(9.81, 0.42, 5);
+  spec.with_force = true;
+  spec.noise = {0.0, 0.0, 0.0};
+  io::Trajectory t = synthesize_drag_trajectory(spec);
+  std::size_t first = 0;
+  while (t.samples[first].force.z() == 0.0) ++first;
+  ASSERT_GT(first, 2u);
+  for (std::size_t i = 1; i < first; ++i) t.samples[i].force.z() = -1.5833889754901513e-18;
+  const TrajectoryAnalysis a = analyze_trajectory(t, {}, "1 g");
+  EXPECT_EQ(a.onset.method, "contact");
+  EXPECT_EQ(a.onset.index, first);
+  EXPECT_EQ(a.onset.time, t.samples[first].time);
+  // A force beyond the round-off of m g (16 ε m g ≈ 5e-16 N) is a contact, however small.
+  t.samples[first - 1].force.z() = 1e-12;
+  EXPECT_EQ(analyze_trajectory(t, {}, "1 g").onset.index, first - 1);
+}
+
+// The committed 1 g runs of the paper's campaign: the fit's window opens at the first sample with
+// a contact (0.8–1.2 ms after launch at 0.42 and 0.73 m/s), not at the second sample.
+TEST(TrajectoryAnalysis, TheCommittedOneGRunsAreFittedFromTheirFirstContact) {
+  const std::filesystem::path runs = std::filesystem::path(GDRAG_SOURCE_DIR) / "docs" /
+                                     "paper-campaign" / "runs";
+  for (const char* run : {"P9270_g1_v0.42", "P9270_g1_v0.73", "P9230_g1_v0.42",
+                          "P9230_g1_v0.73"}) {
+    const io::Trajectory t = io::read_trajectory(runs / run / "trajectory.csv");
+    std::size_t first = 0;
+    // Any force above a micronewton is a grain's: the first contacts there push with ≈ 0.02 N.
+    while (std::abs(t.samples[first].force.z()) < 1e-6) ++first;
+    ASSERT_GT(first, 1u) << run;
+    const TrajectoryAnalysis a = analyze_trajectory(t, {}, run);
+    EXPECT_EQ(a.onset.method, "contact") << run;
+    EXPECT_EQ(a.onset.index, first) << run;
+    EXPECT_GE(a.onset.time, 0.0008) << run;
+    EXPECT_EQ(a.window.first, first) << run;
+  }
 }
 
 TEST(TrajectoryAnalysis, WindowEndsAtRestOrAboveTheFloor) {

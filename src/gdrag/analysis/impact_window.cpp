@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "gdrag/analysis/statistics.hpp"
 #include "gdrag/core/error.hpp"
@@ -23,6 +24,17 @@ std::vector<double> derivative(const std::vector<double>& t, const std::vector<d
 
 std::size_t reference_count(std::size_t n) {
   return std::max<std::size_t>(8, n / 20);
+}
+
+// The largest force a simulation's contact column holds without a contact. The engine gives the
+// contact force as the total force less m g (Engine::contact_force_on), and the total starts
+// from m g computed in another order, so a projectile in free flight carries the difference of
+// two roundings of m g: at most a few units in the last place of |m g|, that is a few ε |m g|
+// (1.6e-18 N at 1 g for 15.7 g, below ε |m g| = 3.4e-17 N). 16 ε |m g| leaves room for any
+// order of those sums and is still 13 orders of magnitude below the first contact's force
+// (≈ 0.02 N in the committed runs); at g = 0 it is 0, and only an exact zero means no contact.
+double contact_round_off(double mass, double gravity) {
+  return 16.0 * std::numeric_limits<double>::epsilon() * std::abs(mass * gravity);
 }
 
 }  // namespace
@@ -78,16 +90,18 @@ Onset detect_onset(const VerticalMotion& motion, double gravity, const OnsetOpti
     onset.method = "given";
     return onset;
   }
-  // A simulation's contact force is exactly zero until the first grain touches: that sample is
-  // the onset, whatever the flow's noise after it (a light bed's drag can stay below 5σ of the
-  // collisions' spikes). A measured force is never exactly zero, and goes to the test below.
-  if (motion.force_source == ForceSource::force_column && n > 1 && motion.drag_force[0] == 0.0) {
-    const auto touch = std::find_if(motion.drag_force.begin(), motion.drag_force.end(),
-                                    [](double f) { return f != 0.0; });
-    if (touch != motion.drag_force.end()) {
+  // A simulation's contact force is zero until the first grain touches: that sample is the
+  // onset, whatever the flow's noise after it (a light bed's drag can stay below 5σ of the
+  // collisions' spikes). A measured force is never zero, and goes to the test below.
+  if (motion.force_source == ForceSource::force_column && n > 1) {
+    const double no_contact = contact_round_off(motion.mass, gravity);
+    const auto touched = [no_contact](double f) { return std::abs(f) > no_contact; };
+    const auto touch = std::find_if(motion.drag_force.begin(), motion.drag_force.end(), touched);
+    if (!touched(motion.drag_force[0]) && touch != motion.drag_force.end()) {
       onset.index = static_cast<std::size_t>(touch - motion.drag_force.begin());
       onset.time = motion.time[onset.index];
       onset.method = "contact";
+      onset.threshold = no_contact;
       return onset;
     }
   }

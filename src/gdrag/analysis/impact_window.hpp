@@ -37,10 +37,13 @@ struct Onset {
   double time = 0.0;
   std::string method;      // "contact", "acceleration", "velocity" or "given"
   double noise = 0.0;      // free-flight noise of the signal (m/s² or m/s)
-  double threshold = 0.0;  // the departure that counted
+  double threshold = 0.0;  // the departure that counted (contact: the most force taken as none)
 };
 
-// z = 0 where the drag first shows: with a force or acceleration column, where the drag
+// z = 0 where the drag first shows. A force column that starts at zero (a simulation's contact
+// force) gives the first sample with a force no free flight can give ("contact": beyond the
+// round-off of subtracting m g, 16 ε |m g|; an exact zero at g = 0). Otherwise, with a force or
+// acceleration column, where the drag
 // deceleration (az + g; 0 in free flight) first exceeds the threshold for `sustain` samples, then
 // back to the last sample within 2σ of free flight; without one, the same on the speed deficit
 // against free flight (v0 + g t − v), whose level is fixed by the first samples. The noise comes
