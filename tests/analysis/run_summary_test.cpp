@@ -1,6 +1,11 @@
 // The cross-run laws on a synthetic campaign whose answers are known.
 #include "gdrag/analysis/run_summary.hpp"
 
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -152,6 +157,87 @@ TEST(RunSummary, TheTableGivesEachSimulatedRunsWallTimeAndRate) {
   EXPECT_NE(csv.find(",260.25,2.9e+07\n"), std::string::npos) << csv;
   EXPECT_NE(test::read_text(dir / "out" / "summary.md").find("| 260.2 | 2.9e+07 |"),
             std::string::npos);
+}
+
+// The titled series drawn from data in each `plot` command of a script: (title, linetype).
+// Fits drawn as functions share their data's colour by design and are left out.
+std::vector<std::vector<std::pair<std::string, int>>> panels_of(const std::string& script) {
+  static const std::regex series(R"re(\$\w+ using [^,]*? lc (\d+) title "([^"]*)")re");
+  std::vector<std::vector<std::pair<std::string, int>>> panels;
+  std::istringstream lines(script);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("plot ", 0) != 0) continue;
+    panels.emplace_back();
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), series);
+         it != std::sregex_iterator(); ++it)
+      panels.back().emplace_back((*it)[2].str(), std::stoi((*it)[1].str()));
+  }
+  return panels;
+}
+
+// Two beds at g = 0 and 1 hit at the paper's five launch speeds, where (as at 1 g in the DEM) the
+// fitted entry speed lies below the launch speed; and in one panel two variants at one speed.
+// Within a panel no two series share a colour, and a speed has one colour in every panel of
+// Figs. 2 and 4.
+TEST(RunSummary, EachLaunchSpeedHasOneColourAndNoPanelRepeatsOne) {
+  test::TempDir dir;
+  std::vector<std::filesystem::path> runs;
+  int seed = 1;
+  for (double rho : {30.0, 70.0})
+    for (double g_tilde : {0.0, 1.0})
+      for (double launch : {0.42, 0.73, 0.93, 1.5, 2.5}) {
+        SyntheticImpact spec;
+        spec.bulk_density = rho;
+        spec.gravity = 9.81 * g_tilde;
+        // 0.01–0.04 m/s below the launch speed at 1 g, as in the committed runs.
+        spec.v0 = launch - (g_tilde > 0 ? 0.01 * (1 + seed % 4) : 0.0);
+        spec.gamma = gamma_from_cgd(1.3, rho, spec.diameter);
+        spec.kappa = 3.0 * g_tilde;
+        spec.seed = seed++;
+        io::Trajectory t = synthesize_drag_trajectory(spec);
+        t.meta.v0 = launch;
+        const auto run = dir / fmt::format("rho{}_g{}_v{}", rho, g_tilde, launch);
+        std::filesystem::create_directories(run);
+        io::write_trajectory(run / "trajectory.csv", t);
+        test::write_text(run / "run.json", fmt::format(R"({{"g_tilde": {}, "material": "{}"}})",
+                                                       g_tilde, rho < 50 ? "P9230" : "P9270"));
+        runs.push_back(run);
+      }
+  // A second run at 1.5 m/s in the first panel (another seed): a variant of one point.
+  SyntheticImpact variant;
+  variant.bulk_density = 30.0;
+  variant.v0 = 1.5;
+  variant.gamma = gamma_from_cgd(1.25, 30.0, variant.diameter);
+  variant.seed = 99;
+  const auto run = dir / "rho30_g0_v1.5_variant";
+  std::filesystem::create_directories(run);
+  io::write_trajectory(run / "trajectory.csv", synthesize_drag_trajectory(variant));
+  test::write_text(run / "run.json", R"({"g_tilde": 0, "material": "P9230"})");
+  runs.push_back(run);
+
+  SummaryOptions options;
+  options.figures = false;
+  const Summary s = summarize_runs(runs, options, dir / "out");
+  ASSERT_EQ(s.laws.groups.size(), 4u);
+  std::map<std::string, int> colour_of_speed;
+  std::size_t checked = 0;
+  for (const SummaryFigure& figure : summary_figure_scripts(s.runs, s.laws, options)) {
+    for (const auto& panel : panels_of(figure.script)) {
+      std::set<int> colours;
+      for (const auto& [title, colour] : panel) {
+        EXPECT_TRUE(colours.insert(colour).second)
+            << figure.stem << ": colour " << colour << " twice in a panel (" << title << ")";
+        if (figure.stem != "fig2_vz" && figure.stem != "fig4_stress") continue;
+        ++checked;
+        // A speed's own colour: "v_0 = 1.50"; the variant that shares it is named.
+        if (title.rfind("v_0 = ", 0) != 0) continue;
+        const auto [it, first] = colour_of_speed.emplace(title, colour);
+        EXPECT_EQ(it->second, colour) << figure.stem << ": " << title;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 21u + 11u);  // Fig. 2: every run; Fig. 4: the 11 runs at g = 0
+  EXPECT_EQ(colour_of_speed.size(), 5u);
 }
 
 }  // namespace

@@ -238,6 +238,7 @@ RunRecord analyze_run(const std::filesystem::path& dir, const SummaryOptions& op
   try {
     run.cost = simulation_cost(dir / "summary.json");
     const io::Trajectory trajectory = io::read_trajectory(csv);
+    run.launch_speed = trajectory.meta.v0;
     if (labels.contains("g_tilde") && labels["g_tilde"].is_number()) {
       run.g_tilde = labels["g_tilde"].get<double>();
     } else {

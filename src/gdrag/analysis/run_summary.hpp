@@ -7,6 +7,7 @@
 //   {"label": "...", "g_tilde": 0, "material": "P9230", "bed": "..."}
 // g_tilde defaults to gravity / 9.81 from the sidecar.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "gdrag/analysis/scaling_laws.hpp"
@@ -39,6 +40,20 @@ RunRecord analyze_run(const std::filesystem::path& dir, const SummaryOptions& op
 // fitted (the message lists why each failed).
 Summary summarize_runs(const std::vector<std::filesystem::path>& dirs,
                        const SummaryOptions& options, const std::filesystem::path& out_dir);
+
+// One figure as gnuplot commands, before the palette (linetype N is colour N) and the terminal.
+struct SummaryFigure {
+  std::string stem;  // fig2_vz, fig3_cgd, fig4_stress, fig5_peak, fig6_kappa
+  std::string script;
+  int width = 900, height = 650;  // pixels
+};
+
+// What write_summary_figures() renders: one colour per launch speed (the sidecar's v0 to
+// 0.01 m/s, else the fitted one), the same in every panel and figure, and no two series of one
+// panel in the same colour.
+std::vector<SummaryFigure> summary_figure_scripts(const std::vector<RunRecord>& runs,
+                                                  const ScalingLaws& laws,
+                                                  const SummaryOptions& options);
 
 // The figures alone (called by summarize_runs).
 std::vector<std::filesystem::path> write_summary_figures(const std::vector<RunRecord>& runs,

@@ -22,7 +22,8 @@ struct RunRecord {
   std::string material, bed;
   double g_tilde = 0.0;  // gravity in units of Earth's
   std::optional<TrajectoryAnalysis> analysis;
-  std::string error;  // why it failed
+  std::optional<double> launch_speed;  // the sidecar's v0 (m/s), where it has one
+  std::string error;                   // why it failed
   // What the impact cost, when the folder holds the summary.json of a `gdrag run`: its impact
   // stage's wall time (s) and rate (particle-steps/s), and the threads it ran on.
   struct Cost {

@@ -1,6 +1,7 @@
 // The paper's Figs. 2–5 from a set of analysed runs (see run_summary.hpp).
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -14,20 +15,37 @@ namespace {
 
 constexpr std::size_t kPointsPerCurve = 150;
 
-std::vector<std::filesystem::path> render(const std::string& script,
-                                          const std::filesystem::path& out_dir,
-                                          const std::string& stem, int width = 900,
-                                          int height = 650) {
-  const std::vector<std::filesystem::path> files = {out_dir / (stem + ".png"),
-                                                    out_dir / (stem + ".svg")};
-  // Okabe and Ito's colours, which stay apart for colour-blind readers and in print; gnuplot's
-  // own fifth colour (yellow) is hard to see on white.
+// The colour of gnuplot linetype `type` (from 1): Okabe and Ito's eight, which stay apart for
+// colour-blind readers and in print (gnuplot's own fifth colour, yellow, is hard to see on white),
+// then hues a golden angle apart, so that every linetype a figure uses has a colour of its own.
+std::string palette_colour(int type) {
+  static constexpr const char* kOkabeIto[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                              "#E69F00", "#56B4E9", "#000000", "#7F7F7F"};
+  if (type <= 8) return kOkabeIto[type - 1];
+  const double hue = std::fmod(0.11 + 0.381966 * (type - 8), 1.0) * 6.0;
+  const double v = 0.75, s = 0.8, f = hue - std::floor(hue);
+  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  double r = v, g = t, b = p;
+  switch (static_cast<int>(hue)) {
+    case 1: r = q, g = v, b = p; break;
+    case 2: r = p, g = v, b = t; break;
+    case 3: r = p, g = q, b = v; break;
+    case 4: r = t, g = p, b = v; break;
+    case 5: r = v, g = p, b = q; break;
+    default: break;
+  }
+  auto byte = [](double x) { return static_cast<int>(std::lround(255 * x)); };
+  return fmt::format("#{:02X}{:02X}{:02X}", byte(r), byte(g), byte(b));
+}
+
+std::vector<std::filesystem::path> render(const SummaryFigure& figure, int linetypes,
+                                          const std::filesystem::path& out_dir) {
+  const std::vector<std::filesystem::path> files = {out_dir / (figure.stem + ".png"),
+                                                    out_dir / (figure.stem + ".svg")};
   std::string colours;
-  int type = 1;
-  for (const char* colour :
-       {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#7F7F7F"})
-    colours += fmt::format("set linetype {} lc rgb '{}'\n", type++, colour);
-  io::render_gnuplot(colours + script, files, width, height);
+  for (int type = 1; type <= linetypes; ++type)
+    colours += fmt::format("set linetype {} lc rgb '{}'\n", type, palette_colour(type));
+  io::render_gnuplot(colours + figure.script, files, figure.width, figure.height);
   return files;
 }
 
@@ -76,22 +94,64 @@ std::vector<BedPanel> bed_panels(const std::vector<RunRecord>& runs, const Scali
   return panels;
 }
 
-// Every analysed run's v0, sorted and unique: a run's colour is its v0's place in this list, so
-// one speed has one colour in every panel.
-std::vector<double> speeds_of(const std::vector<RunRecord>& runs) {
-  std::vector<double> v0;
-  for (const RunRecord& run : runs)
-    if (run.analysis) v0.push_back(run.analysis->fit.v0);
-  std::sort(v0.begin(), v0.end());
-  v0.erase(
-      std::unique(v0.begin(), v0.end(), [](double a, double b) { return std::abs(a - b) < 0.005; }),
-      v0.end());
-  return v0;
-}
+// One colour per launch speed, the same in every panel and figure, so that a reader can follow a
+// speed across them: a run's speed is its sidecar's v0 (the fitted v0 where there is none) to
+// 0.01 m/s, and its colour is that speed's place among all the summary's speeds. The fitted v0
+// would not do: at 1 g the fit's entry speed lies 0.01–0.04 m/s below the launch speed, so one
+// launch speed gave two keys, and the list of keys outgrew the palette.
+class SpeedColours {
+ public:
+  explicit SpeedColours(const std::vector<RunRecord>& runs) {
+    for (const RunRecord& run : runs)
+      if (run.analysis) speeds_.push_back(speed_of(run));
+    std::sort(speeds_.begin(), speeds_.end());
+    speeds_.erase(std::unique(speeds_.begin(), speeds_.end()), speeds_.end());
+  }
+  // The run's speed to 0.01 m/s.
+  static double speed_of(const RunRecord& run) {
+    return std::round(100.0 * run.launch_speed.value_or(run.analysis->fit.v0)) / 100.0;
+  }
+  int of(const RunRecord& run) const {
+    const auto it = std::lower_bound(speeds_.begin(), speeds_.end(), speed_of(run));
+    return static_cast<int>(it - speeds_.begin()) + 1;
+  }
+  std::size_t size() const { return speeds_.size(); }
 
-int speed_colour(const std::vector<double>& speeds, double v0) {
-  const auto it = std::lower_bound(speeds.begin(), speeds.end(), v0 - 0.005);
-  return static_cast<int>(it - speeds.begin()) % 8 + 1;
+ private:
+  std::vector<double> speeds_;
+};
+
+// The colours of one panel: each run its speed's, and a run whose speed another run of the panel
+// already shows (two variants at one speed) the first colour that no speed and no other series
+// of the panel has, so that no two series of a panel share a colour.
+class PanelColours {
+ public:
+  explicit PanelColours(const SpeedColours& speeds) : speeds_(speeds) {}
+  int take(const RunRecord& run) {
+    int colour = speeds_.of(run);
+    if (std::find(used_.begin(), used_.end(), colour) != used_.end()) {
+      colour = static_cast<int>(speeds_.size()) + 1;
+      while (std::find(used_.begin(), used_.end(), colour) != used_.end()) ++colour;
+    }
+    used_.push_back(colour);
+    return colour;
+  }
+
+ private:
+  const SpeedColours& speeds_;
+  std::vector<int> used_;
+};
+
+// A series' key: its speed, and its run's name where the speed's colour went to another run.
+std::string series_title(const RunRecord& run, int colour, const SpeedColours& speeds) {
+  const std::string speed = fmt::format("v_0 = {:.2f}", SpeedColours::speed_of(run));
+  if (colour == speeds.of(run)) return speed;
+  std::string name;  // shown as it is, as io::gnuplot_plain does
+  for (char c : run.name) {
+    if (std::string_view("_^{}@&~").find(c) != std::string_view::npos) name += '\\';
+    name += c;
+  }
+  return name + ", " + speed;
 }
 
 // Fig. 2: v against z with the fits, one panel per (g̃, ρ_b); the key beside each panel.
@@ -99,7 +159,7 @@ std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& law
   std::string script;
   const std::size_t panels = laws.groups.size();
   const std::size_t columns = panels > 1 ? 2 : 1;
-  const std::vector<double> speeds = speeds_of(runs);
+  const SpeedColours speeds(runs);
   double z_max = 0.0, v_max = 0.0;
   for (const RunRecord& run : runs)
     if (run.analysis)
@@ -114,6 +174,7 @@ std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& law
       round_up(1.05 * std::max(v_max, 1e-6)));
   for (const DragGroup& g : laws.groups) {
     std::string plots;
+    PanelColours colours(speeds);
     for (std::size_t i : g.runs) {
       const TrajectoryAnalysis& a = *runs[i].analysis;
       std::vector<std::vector<double>> data;
@@ -122,12 +183,12 @@ std::string vz_script(const std::vector<RunRecord>& runs, const ScalingLaws& law
       script += io::gnuplot_datablock(
           fmt::format("m{}", i),
           model_curve(a.law(), a.fit.v0, a.entry_depth, a.entry_depth, data.back()[0], 100));
-      const int colour = speed_colour(speeds, a.fit.v0);
+      const int colour = colours.take(runs[i]);
       plots += fmt::format(
           "{}$d{} using 1:2 with points pt 7 ps 0.35 lc {} notitle, "
           "$m{} using 1:2 with lines lw 2 lc {} title {}",
           plots.empty() ? "" : ", ", i, colour, i, colour,
-          io::gnuplot_quote(fmt::format("v_0 = {:.2f}", a.fit.v0)));
+          io::gnuplot_quote(series_title(runs[i], colour, speeds)));
     }
     script +=
         fmt::format("set title {}\nplot {}\n",
@@ -192,52 +253,64 @@ std::string cgd_script(const std::vector<RunRecord>& runs, const ScalingLaws& la
   return script + "unset multiplot\n";
 }
 
-// Fig. 4: F_d0/A against ρ_b v² for the microgravity runs with the pooled line through zero;
-// a speed's colour as in Fig. 2, one point type per bed, the key beside the plot.
+// Fig. 4: F_d0/A against ρ_b v² for the microgravity runs, one panel per bed, each with the line
+// through zero pooled over all of them; a speed's colour as in Fig. 2, the keys below the panels.
 std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws& laws,
                           const ScalingOptions& scaling) {
-  const std::vector<double> speeds = speeds_of(runs);
-  std::vector<std::string> materials;
-  std::string script, plots;
+  const SpeedColours speeds(runs);
+  struct Panel {
+    std::string title;
+    std::vector<std::size_t> runs;
+  };
+  std::vector<Panel> panels;
   double x_max = 0.0, y_max = 0.0;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (!runs[i].analysis || !is_microgravity(runs[i].g_tilde, scaling)) continue;
-    const StressLine& s = runs[i].analysis->stress;
-    std::vector<std::vector<double>> rows;
-    for (std::size_t k = 0; k < s.stress.size(); ++k) {
-      rows.push_back({s.energy_density[k], s.stress[k]});
-      x_max = std::max(x_max, s.energy_density[k]);
-      y_max = std::max(y_max, s.stress[k]);
-    }
-    if (rows.empty()) continue;
-    auto m = std::find(materials.begin(), materials.end(), runs[i].material);
-    if (m == materials.end()) m = materials.insert(materials.end(), runs[i].material);
-    script += io::gnuplot_datablock(fmt::format("s{}", i), io::thin_rows(rows, kPointsPerCurve));
-    plots += fmt::format("{}$s{} using 1:2 with points pt {} ps 0.45 lc {} title {}",
-                         plots.empty() ? "" : ", ", i, 7 + 2 * ((m - materials.begin()) % 3),
-                         speed_colour(speeds, runs[i].analysis->fit.v0),
-                         io::gnuplot_quote(fmt::format("{}{}v_0 = {:.2f}", runs[i].material,
-                                                       runs[i].material.empty() ? "" : ", ",
-                                                       runs[i].analysis->fit.v0)));
+  for (const BedPanel& bed : bed_panels(runs, laws)) {
+    Panel panel{bed.title, {}};
+    for (std::size_t k : bed.groups)
+      for (std::size_t i : laws.groups[k].runs) {
+        if (!runs[i].analysis || !is_microgravity(runs[i].g_tilde, scaling)) continue;
+        const StressLine& s = runs[i].analysis->stress;
+        if (s.stress.empty()) continue;
+        panel.runs.push_back(i);
+        x_max = std::max(x_max, *std::max_element(s.energy_density.begin(), s.energy_density.end()));
+        y_max = std::max(y_max, *std::max_element(s.stress.begin(), s.stress.end()));
+      }
+    if (!panel.runs.empty()) panels.push_back(std::move(panel));
   }
-  if (laws.stress_through_zero)
-    plots += fmt::format(
-        ", {}*x dt 2 lw 2 lc rgb '#303030' title {}", laws.stress_through_zero->slope,
-        io::gnuplot_quote(fmt::format("slope {:.3f} ± {:.3f}", laws.stress_through_zero->slope,
-                                      laws.stress_through_zero->slope_err)));
-  if (plots.empty()) plots = "NaN notitle";
-  if (plots.rfind(", ", 0) == 0) plots = plots.substr(2);
-  script +=
-      "set grid\nset key outside right top font ',9'\nset xlabel 'ρ_b v^2 (Pa)'\n"
-      "set ylabel 'F_{d0}/A (Pa)'\n";
-  if (x_max > 0 && y_max > 0)
-    script += fmt::format("set xrange [0:{}]\nset yrange [0:{}]\n", round_up(1.05 * x_max),
-                          round_up(1.05 * y_max));
-  else  // no microgravity run: an empty frame that says so, not a gnuplot error
-    script +=
-        "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no runs at g = 0' at 0.5,0.5 "
-        "center\n";
-  return script + "plot " + plots + "\n";
+  std::string script =
+      "set grid\nset key below left Left reverse maxcols 1 font ',9'\n"
+      "set xlabel 'ρ_b v^2 (Pa)'\nset ylabel 'F_{d0}/A (Pa)'\n";
+  if (panels.empty()) {  // no microgravity run: an empty frame that says so, not a gnuplot error
+    return script +
+           "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no runs at g = 0' at 0.5,0.5 "
+           "center\nplot NaN notitle\n";
+  }
+  script += fmt::format("set multiplot layout 1,{}\nset xrange [0:{}]\nset yrange [0:{}]\n",
+                        panels.size(), round_up(1.05 * std::max(x_max, 1e-12)),
+                        round_up(1.05 * std::max(y_max, 1e-12)));
+  for (const Panel& panel : panels) {
+    std::string plots;
+    PanelColours colours(speeds);
+    for (std::size_t i : panel.runs) {
+      const StressLine& s = runs[i].analysis->stress;
+      std::vector<std::vector<double>> rows;
+      for (std::size_t k = 0; k < s.stress.size(); ++k)
+        rows.push_back({s.energy_density[k], s.stress[k]});
+      script += io::gnuplot_datablock(fmt::format("s{}", i), io::thin_rows(rows, kPointsPerCurve));
+      const int colour = colours.take(runs[i]);
+      plots += fmt::format("{}$s{} using 1:2 with points pt 7 ps 0.45 lc {} title {}",
+                           plots.empty() ? "" : ", ", i, colour,
+                           io::gnuplot_quote(series_title(runs[i], colour, speeds)));
+    }
+    if (laws.stress_through_zero)
+      plots += fmt::format(
+          ", {}*x dt 2 lw 2 lc rgb '#303030' title {}", laws.stress_through_zero->slope,
+          io::gnuplot_quote(fmt::format("all beds: slope {:.3f} ± {:.3f}",
+                                        laws.stress_through_zero->slope,
+                                        laws.stress_through_zero->slope_err)));
+    script += fmt::format("set title {}\nplot {}\n", io::gnuplot_plain(panel.title), plots);
+  }
+  return script + "unset multiplot\n";
 }
 
 // Fig. 5: F_p/ρ_b against v0 per g̃ with the power laws, log–log, the key below.
@@ -321,22 +394,33 @@ std::string kappa_script(const ScalingLaws& laws) {
 
 }  // namespace
 
+std::vector<SummaryFigure> summary_figure_scripts(const std::vector<RunRecord>& runs,
+                                                  const ScalingLaws& laws,
+                                                  const SummaryOptions& options) {
+  std::vector<SummaryFigure> figures;
+  const int rows = static_cast<int>((laws.groups.size() + 1) / 2);
+  const int beds = static_cast<int>(std::max<std::size_t>(bed_panels(runs, laws).size(), 1));
+  const int panel_width = std::max(620 * beds, 900);
+  figures.push_back({"fig2_vz", vz_script(runs, laws), 1200, std::max(450, 380 * rows)});
+  figures.push_back({"fig3_cgd", cgd_script(runs, laws, options), panel_width, 720});
+  figures.push_back({"fig4_stress", stress_script(runs, laws, options.scaling), panel_width, 720});
+  figures.push_back({"fig5_peak", peak_script(runs, laws), 800, 750});
+  if (!laws.kappa_laws.empty()) figures.push_back({"fig6_kappa", kappa_script(laws), 800, 600});
+  return figures;
+}
+
 std::vector<std::filesystem::path> write_summary_figures(const std::vector<RunRecord>& runs,
                                                          const ScalingLaws& laws,
                                                          const SummaryOptions& options,
                                                          const std::filesystem::path& out_dir) {
+  // Colours by index: a speed, a run that shares a panel's speed, a group or a gravity never
+  // needs more linetypes than these.
+  const int linetypes = static_cast<int>(8 + runs.size() + laws.groups.size());
   std::vector<std::filesystem::path> files;
-  auto add = [&](const std::vector<std::filesystem::path>& more) {
+  for (const SummaryFigure& figure : summary_figure_scripts(runs, laws, options)) {
+    const std::vector<std::filesystem::path> more = render(figure, linetypes, out_dir);
     files.insert(files.end(), more.begin(), more.end());
-  };
-  const std::size_t rows = (laws.groups.size() + 1) / 2;
-  const std::size_t beds = std::max<std::size_t>(bed_panels(runs, laws).size(), 1);
-  add(render(vz_script(runs, laws), out_dir, "fig2_vz", 1200, std::max<int>(450, 380 * rows)));
-  add(render(cgd_script(runs, laws, options), out_dir, "fig3_cgd",
-             static_cast<int>(std::max<std::size_t>(620 * beds, 900)), 720));
-  add(render(stress_script(runs, laws, options.scaling), out_dir, "fig4_stress", 1000, 650));
-  add(render(peak_script(runs, laws), out_dir, "fig5_peak", 800, 750));
-  if (!laws.kappa_laws.empty()) add(render(kappa_script(laws), out_dir, "fig6_kappa", 800, 600));
+  }
   return files;
 }
 
