@@ -40,11 +40,22 @@ if(GDRAG_WITH_PYTHON)
     set(GDRAG_PYTHON_INSTALL_DIR
         "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
         CACHE STRING "Where `cmake --install` puts the Python module, under the prefix")
+    # Said here and by `gdrag version`: the module runs only in this interpreter, or in a venv
+    # made from it with --system-site-packages (its NumPy is Debian's).
+    set(GDRAG_PYTHON_MODULE
+        "for ${Python3_EXECUTABLE} (Python ${Python3_VERSION}, NumPy ${Python3_NumPy_VERSION})")
+    string(APPEND GDRAG_PYTHON_MODULE ", in ${CMAKE_BINARY_DIR}/python")
+    message(STATUS "Python module gdrag: ${GDRAG_PYTHON_MODULE}")
   else()
     message(STATUS "pybind11 or NumPy not found: no Python module (apt install pybind11-dev "
                    "python3-numpy python3-pytest)")
   endif()
 endif()
+if(NOT GDRAG_PYTHON)
+  set(GDRAG_PYTHON_MODULE "not built")
+endif()
+string(REPLACE "\\" "\\\\" GDRAG_PYTHON_MODULE_LITERAL "${GDRAG_PYTHON_MODULE}")
+string(REPLACE "\"" "\\\"" GDRAG_PYTHON_MODULE_LITERAL "${GDRAG_PYTHON_MODULE_LITERAL}")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # UBSan's object-size, alignment and null checks make Eigen's small functions too big for the

@@ -8,7 +8,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libcli11-dev libtomlplusplus-dev libeigen3-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libopencv-dev gnuplot-nox
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-venv
 )
 for option in "$@"; do
   case $option in

@@ -17,9 +17,9 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
+import gdrag  # first: an interpreter without the module's NumPy is told which one to use
 
-import gdrag
+import numpy as np
 
 
 def main():

@@ -332,7 +332,7 @@ py::object run(const std::filesystem::path& config, const std::filesystem::path&
 
 }  // namespace
 
-PYBIND11_MODULE(gdrag, m) {
+PYBIND11_MODULE(_gdrag, m) {
   m.doc() =
       "gdrag: projectile impacts into granular media at any gravity. Trajectories and tables "
       "come as dicts of NumPy arrays (pandas.DataFrame(columns) makes a frame), results as "

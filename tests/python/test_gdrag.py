@@ -2,8 +2,10 @@
 import json
 import math
 import os
+import platform
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -115,18 +117,52 @@ def test_run_returns_the_summary(tmp_path):
         gdrag.run(config, out=tmp_path / "bad", set=["simulation.dtt=1"])
 
 
-def test_the_readme_example_runs():
+def venv_python(path: Path, system_site_packages: bool) -> Path:
+    """A virtual environment made from this interpreter (the module's), without pip: fast, and
+    Debian's python3 makes one without python3-venv's ensurepip."""
+    flags = ["--system-site-packages"] if system_site_packages else []
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", *flags, str(path)], check=True,
+                   capture_output=True)
+    return path / "bin" / "python"
+
+
+def module_path_env():
+    """The environment with the folder this process imported gdrag from as PYTHONPATH (the
+    README's PYTHONPATH=build/release/python, made absolute)."""
+    return {**os.environ, "PYTHONPATH": str(Path(gdrag.__file__).resolve().parent.parent)}
+
+
+def test_the_readme_example_runs_in_a_venv_with_system_site_packages(tmp_path):
     readme = (SOURCE / "README.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
     assert blocks, "README.md has no ```python example"
-    cwd = os.getcwd()
-    os.chdir(SOURCE)
-    try:
-        namespace = {}
-        exec(blocks[0], namespace)
-    finally:
-        os.chdir(cwd)
-    assert namespace["fit"]["cgd"] == pytest.approx(1.2, rel=0.01)
+    # The README makes the venv that way: the module's interpreter, Debian's NumPy seen.
+    assert "-m venv --system-site-packages" in readme
+    python = venv_python(tmp_path / "venv", system_site_packages=True)
+    done = subprocess.run([str(python), "-c", blocks[0]], cwd=SOURCE, env=module_path_env(),
+                          text=True, capture_output=True)
+    assert done.returncode == 0, done.stderr
+    cgd = float(re.search(r"C_gd = ([0-9.]+) ±", done.stdout).group(1))
+    # The record's truth is 1.2; the chain recovers it to 1 % (docs/chain.md).
+    assert cgd == pytest.approx(1.2, rel=0.01)
+
+
+def test_an_interpreter_without_numpy_is_told_which_to_use(tmp_path):
+    python = venv_python(tmp_path / "bare", system_site_packages=False)
+    done = subprocess.run([str(python), "-c", "import gdrag"], cwd=tmp_path,
+                          env=module_path_env(), text=True, capture_output=True)
+    assert done.returncode != 0
+    assert "No module named 'numpy'" not in done.stderr, done.stderr
+    assert "ImportError: gdrag: " in done.stderr and "has no NumPy" in done.stderr, done.stderr
+    assert f"built for {sys.executable} (Python" in done.stderr, done.stderr
+    assert f"{sys.executable} -m venv --system-site-packages .venv" in done.stderr, done.stderr
+
+
+def test_gdrag_version_names_the_modules_interpreter():
+    done = subprocess.run([BINARY, "version"], check=True, text=True, capture_output=True)
+    assert f"Python module: for {sys.executable} (Python {platform.python_version()}, NumPy " \
+        f"{np.__version__})" in done.stdout, done.stdout
+    assert gdrag.Error.__module__ == "gdrag"
 
 
 def test_ctrl_c_ends_a_run_as_keyboard_interrupt(tmp_path):

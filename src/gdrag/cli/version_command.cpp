@@ -12,6 +12,7 @@ void add_version_command(CLI::App& app) {
 #ifdef _OPENMP
     fmt::print("OpenMP: {}\n", _OPENMP);
 #endif
+    fmt::print("Python module: {}\n", kPythonModule);
   });
 }
 
