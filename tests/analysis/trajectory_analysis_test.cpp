@@ -83,10 +83,9 @@ TEST(TrajectoryAnalysis, AOneGImpactsOnsetIsItsFirstContactNotTheRoundOffOfGravi
 // The committed 1 g runs of the paper's campaign: the fit's window opens at the first sample with
 // a contact (0.8–1.2 ms after launch at 0.42 and 0.73 m/s), not at the second sample.
 TEST(TrajectoryAnalysis, TheCommittedOneGRunsAreFittedFromTheirFirstContact) {
-  const std::filesystem::path runs = std::filesystem::path(GDRAG_SOURCE_DIR) / "docs" /
-                                     "paper-campaign" / "runs";
-  for (const char* run : {"P9270_g1_v0.42", "P9270_g1_v0.73", "P9230_g1_v0.42",
-                          "P9230_g1_v0.73"}) {
+  const std::filesystem::path runs =
+      std::filesystem::path(GDRAG_SOURCE_DIR) / "docs" / "paper-campaign" / "runs";
+  for (const char* run : {"P9270_g1_v0.42", "P9270_g1_v0.73", "P9230_g1_v0.42", "P9230_g1_v0.73"}) {
     const io::Trajectory t = io::read_trajectory(runs / run / "trajectory.csv");
     std::size_t first = 0;
     // Any force above a micronewton is a grain's: the first contacts there push with ≈ 0.02 N.

@@ -22,18 +22,13 @@ std::string palette_colour(int type) {
   static constexpr const char* kOkabeIto[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                               "#E69F00", "#56B4E9", "#000000", "#7F7F7F"};
   if (type <= 8) return kOkabeIto[type - 1];
-  const double hue = std::fmod(0.11 + 0.381966 * (type - 8), 1.0) * 6.0;
-  const double v = 0.75, s = 0.8, f = hue - std::floor(hue);
-  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  double r = v, g = t, b = p;
-  switch (static_cast<int>(hue)) {
-    case 1: r = q, g = v, b = p; break;
-    case 2: r = p, g = v, b = t; break;
-    case 3: r = p, g = q, b = v; break;
-    case 4: r = t, g = p, b = v; break;
-    case 5: r = v, g = p, b = q; break;
-    default: break;
-  }
+  const double hue = std::fmod(0.11 + 0.381966 * (type - 8), 1.0) * 6.0;  // in [0, 6)
+  const double value = 0.75, saturation = 0.8;
+  auto channel = [&](double n) {  // HSV to RGB
+    const double k = std::fmod(n + hue, 6.0);
+    return value * (1.0 - saturation * std::clamp(std::min(k, 4.0 - k), 0.0, 1.0));
+  };
+  const double r = channel(5.0), g = channel(3.0), b = channel(1.0);
   auto byte = [](double x) { return static_cast<int>(std::lround(255 * x)); };
   return fmt::format("#{:02X}{:02X}{:02X}", byte(r), byte(g), byte(b));
 }
@@ -272,7 +267,8 @@ std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws&
         const StressLine& s = runs[i].analysis->stress;
         if (s.stress.empty()) continue;
         panel.runs.push_back(i);
-        x_max = std::max(x_max, *std::max_element(s.energy_density.begin(), s.energy_density.end()));
+        x_max =
+            std::max(x_max, *std::max_element(s.energy_density.begin(), s.energy_density.end()));
         y_max = std::max(y_max, *std::max_element(s.stress.begin(), s.stress.end()));
       }
     if (!panel.runs.empty()) panels.push_back(std::move(panel));
@@ -303,11 +299,11 @@ std::string stress_script(const std::vector<RunRecord>& runs, const ScalingLaws&
                            io::gnuplot_quote(series_title(runs[i], colour, speeds)));
     }
     if (laws.stress_through_zero)
-      plots += fmt::format(
-          ", {}*x dt 2 lw 2 lc rgb '#303030' title {}", laws.stress_through_zero->slope,
-          io::gnuplot_quote(fmt::format("all beds: slope {:.3f} ± {:.3f}",
-                                        laws.stress_through_zero->slope,
-                                        laws.stress_through_zero->slope_err)));
+      plots +=
+          fmt::format(", {}*x dt 2 lw 2 lc rgb '#303030' title {}", laws.stress_through_zero->slope,
+                      io::gnuplot_quote(fmt::format("all beds: slope {:.3f} ± {:.3f}",
+                                                    laws.stress_through_zero->slope,
+                                                    laws.stress_through_zero->slope_err)));
     script += fmt::format("set title {}\nplot {}\n", io::gnuplot_plain(panel.title), plots);
   }
   return script + "unset multiplot\n";
