@@ -13,60 +13,20 @@
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/json_file.hpp"
 #include "gdrag/io/trajectory.hpp"
+#include "support/small_impact.hpp"
 #include "support/test_support.hpp"
 
 namespace gdrag::calibration::test_support {
 
 // `grains` EPP P9270 grains in a cylinder of `radius`; the projectile at 1.5 m/s, the impact at
-// g = 0 for 0.03 s.
+// g = 0 for 0.03 s, its trajectory every 0.1 ms and no snapshots.
 inline std::string small_impact(int grains = 600, double radius = 0.02) {
-  return fmt::format(R"(
-[simulation]
-dt = "auto"
-duration = 0.03
-seed = 7
-
-[gravity]
-vector = [0, 0, 0]
-
-[[materials]]
-preset = "epp-p9270"
-name = "epp"
-
-[[materials]]
-name = "shell"
-density = 916
-youngs_modulus = 2e9
-poisson_ratio = 0.35
-restitution = 0.4
-friction = 0.5
-
-[container]
-radius = {}
-height = 0.1
-material = "epp"
-
-[bed]
-count = {}
-radius_min = 0.0016
-radius_max = 0.0018
-material = "epp"
-preparation_gravity = 9.81
-
-[relaxation]
-duration = 0.0
-
-[projectile]
-diameter = 0.016
-mass = 0.002
-material = "shell"
-v0 = 1.5
-
-[output]
-trajectory_interval = 1e-4
-snapshot_interval = 0
-)",
-                     radius, grains);
+  test::SmallImpact s;
+  s.grains = grains;
+  s.container_radius = radius;
+  s.duration = 0.03;
+  s.extra = "[output]\ntrajectory_interval = 1e-4\nsnapshot_interval = 0\n";
+  return test::small_impact_toml(s);
 }
 
 inline constexpr const char* kCalibration = R"(

@@ -132,5 +132,16 @@ TEST(CalibrationSpec, RefusesBadInputNamingTheEntry) {
   }
 }
 
+// The paper's calibration, as users start from it: its base reads with every parameter at both
+// ends, and its targets need four impacts a set.
+TEST(CalibrationSpec, ThePapersCalibrationReads) {
+  const CalibrationSpec spec =
+      read_calibration(test::source_dir() / "examples/paper/calibration.toml");
+  EXPECT_EQ(spec.parameters.size(), 2U);
+  EXPECT_EQ(spec.targets.size(), 5U);
+  EXPECT_EQ(impacts_per_set(spec).size(), 4U);
+  EXPECT_EQ(spec.runs / 4, 10);
+}
+
 }  // namespace
 }  // namespace gdrag::calibration

@@ -25,6 +25,10 @@ constexpr double kTruth = 0.28;
 constexpr double kRecoveryTolerance = 0.07;
 
 TEST(FrictionRecovery, ACalibrationFindsTheFrictionThatMadeItsTarget) {
+#ifdef GDRAG_SANITIZED
+  GTEST_SKIP() << "eight beds and impacts: ten minutes under the sanitizers; the release suite "
+                  "runs it";
+#endif
   test::TempDir dir;
   test::write_text(dir / "impact.toml",
                    test_support::small_impact(kRecoveryGrains, kRecoveryRadius));

@@ -91,7 +91,8 @@ TEST(ImpactConfig, ThePapersConfigsReadAndSayWhichActivityModeTheyUse) {
        std::filesystem::directory_iterator(test::source_dir() / "examples/paper")) {
     if (entry.path().extension() != ".toml") continue;
     const io::ConfigDocument document = io::ConfigDocument::load(entry.path());
-    if (document.root().has("campaign")) continue;  // a campaign names one of these as its base
+    // A campaign or a calibration names one of these as its base.
+    if (document.root().has("campaign") || document.root().has("parameter")) continue;
     SCOPED_TRACE(entry.path().filename().string());
     ASSERT_TRUE(is_impact_config(document));
     const ImpactSpec spec = read_impact_spec(document);
