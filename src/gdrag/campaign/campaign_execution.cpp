@@ -174,6 +174,66 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
   return outcome;
 }
 
+void execute_job(const CampaignPlan& plan, CampaignRunner& runner, const std::string& job,
+                 const std::optional<analysis::SummaryOptions>& summary, std::ostream& progress) {
+  Journal journal(progress);
+  const auto run_or_fail = [&](const std::string& what, const std::function<void()>& body) {
+    if (!attempt(journal, what, body))
+      fail("campaign: {} failed: {}", what, journal.failures().back());
+  };
+  if (job.starts_with("bed:")) {
+    const std::string name = job.substr(4);
+    const auto bed = std::find_if(plan.beds.begin(), plan.beds.end(),
+                                  [&](const BedJob& b) { return b.name == name; });
+    if (bed == plan.beds.end())
+      fail("campaign: --job {}: this campaign has no bed '{}'", job, name);
+    check_settings(bed->dir / "bed.json", bed->settings);
+    if (is_prepared(*bed)) {
+      journal.line("  bed " + name + " is prepared already");
+      return;
+    }
+    write_bed_settings(*bed);
+    run_or_fail("bed " + name, [&] {
+      runner.prepare_bed(*bed);
+      if (!is_prepared(*bed))
+        fail("bed {}: the preparation ended without writing {}", name, bed->checkpoint.string());
+    });
+  } else if (job.starts_with("run:")) {
+    const std::string label = job.substr(4);
+    const auto run = std::find_if(plan.runs.begin(), plan.runs.end(),
+                                  [&](const RunJob& r) { return r.label == label; });
+    if (run == plan.runs.end())
+      fail("campaign: --job {}: this campaign has no run '{}'", job, label);
+    check_settings(run->dir / "run.json", run->labels);
+    if (is_finished(*run)) {
+      journal.line("  run " + label + " is finished already");
+      return;
+    }
+    const BedJob& bed = plan.beds[run->bed_job];
+    if (!is_prepared(bed))
+      fail("campaign: run {}: its bed {} is not prepared ({} is missing)", label, bed.name,
+           bed.checkpoint.string());
+    write_run_labels(*run);
+    run_or_fail("run " + label, [&] {
+      runner.run_impact(*run);
+      if (!is_finished(*run))
+        fail("run {}: the run ended without a complete {}", label,
+             (run->dir / "summary.json").string());
+    });
+  } else if (job == "summary") {
+    if (!summary) return;
+    std::vector<std::filesystem::path> finished;
+    for (const RunJob& run : plan.runs)
+      if (is_finished(run)) finished.push_back(run.results());
+    if (finished.empty()) fail("campaign: no run finished, so there is nothing to summarize");
+    const analysis::Summary s = analysis::summarize_runs(finished, *summary, plan.summary_dir);
+    journal.line(fmt::format("  summary of {} runs: {}/summary.md", s.runs.size(),
+                             plan.summary_dir.string()));
+  } else {
+    fail("campaign: --job {}: expected bed:NAME, run:LABEL or summary", job);
+  }
+}
+
 PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesystem::path& exe) {
   for (const RunJob& run : plan.runs) check_settings(run.dir / "run.json", run.labels);
   PendingCommands pending;

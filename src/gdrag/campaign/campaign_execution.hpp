@@ -27,6 +27,13 @@ CampaignOutcome execute_campaign(const CampaignPlan& plan, CampaignRunner& runne
                                  const std::optional<analysis::SummaryOptions>& summary,
                                  std::ostream& progress);
 
+// One job of the plan, done as execute_campaign does it (its settings checked, its labels
+// written, the runner called, its outputs checked): "bed:NAME", "run:LABEL" or "summary". A
+// finished job is left as it is. What a cluster's job runs (slurm.hpp). UserError when the job
+// fails or does not exist, or when a run's bed is not prepared.
+void execute_job(const CampaignPlan& plan, CampaignRunner& runner, const std::string& job,
+                 const std::optional<analysis::SummaryOptions>& summary, std::ostream& progress);
+
 struct PendingCommands {
   std::vector<std::string> lines;
   std::size_t beds_missing = 0;  // beds the listed runs need that are not prepared yet

@@ -45,6 +45,7 @@ CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
          budget);
   plan.jobs = jobs;
   plan.threads_per_job = budget / jobs;
+  plan.out_dir = spec.out_dir;
   plan.summary_dir = spec.out_dir / "summary";
   const std::string config = spec.base_config.string();
   const std::string threads_text = std::to_string(plan.threads_per_job);

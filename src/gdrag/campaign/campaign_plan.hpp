@@ -48,6 +48,7 @@ struct RunJob {
 struct CampaignPlan {
   std::vector<BedJob> beds;
   std::vector<RunJob> runs;
+  std::filesystem::path out_dir;
   std::filesystem::path summary_dir;
   int jobs = 1;
   int threads_per_job = 1;

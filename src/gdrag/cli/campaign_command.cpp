@@ -1,14 +1,82 @@
 // `gdrag campaign CAMPAIGN.toml`: a sweep of impact runs and their summary (docs/campaign.md).
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "gdrag/campaign/campaign_execution.hpp"
 #include "gdrag/campaign/campaign_spec.hpp"
+#include "gdrag/campaign/slurm.hpp"
 #include "gdrag/cli/cli_support.hpp"
+#include "gdrag/cli/impact_report.hpp"
 #include "gdrag/core/error.hpp"
+#include "gdrag/io/json_file.hpp"
+#include "gdrag/scenario/impact_spec.hpp"
 
 namespace gdrag::cli {
+namespace {
+
+// Particle-steps per second per thread that a job's time is estimated with before any job of
+// its kind has finished: below the 1.7–1.8e7 gdrag measures on one thread of a 2-vCPU EPYC
+// (README), for slower cluster cores.
+constexpr double kEstimatedRatePerThread = 1e7;
+
+// Slurm's [D-]HH:MM:SS of `seconds`, rounded up to whole minutes.
+std::string slurm_time(double seconds) {
+  const long minutes = static_cast<long>(std::ceil(seconds / 60.0));
+  return fmt::format("{}-{:02}:{:02}:00", minutes / 1440, (minutes / 60) % 24, minutes % 60);
+}
+
+// The longest wall time of the finished jobs' summary.json in `dirs`, if any.
+std::optional<double> longest_wall_time(const std::vector<std::filesystem::path>& dirs) {
+  std::optional<double> longest;
+  for (const std::filesystem::path& dir : dirs) {
+    const std::filesystem::path file = dir / "summary.json";
+    if (!std::filesystem::is_regular_file(file)) continue;
+    try {
+      const io::Json j = io::read_json(file);
+      if (j.contains("wall_time") && j["wall_time"].is_number())
+        longest = std::max(longest.value_or(0.0), j["wall_time"].get<double>());
+    } catch (const UserError&) {
+    }
+  }
+  return longest;
+}
+
+// The particle-steps a job of the campaign may take at most: its grains times its steps (the
+// impact's time limit; settling's limit and the relaxation for a bed).
+double most_particle_steps(const campaign::CampaignPlan& plan, bool bed) {
+  if (plan.runs.empty()) return 0.0;
+  const std::vector<std::string>& arguments = plan.runs.front().arguments;
+  std::vector<std::string> sets;
+  for (std::size_t i = 0; i + 1 < arguments.size(); ++i)
+    if (arguments[i] == "--set") sets.push_back(arguments[i + 1]);
+  const io::ConfigDocument document = load_config(arguments[1], sets);
+  const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
+  const double grains =
+      spec.bed.deposition.count ? static_cast<double>(*spec.bed.deposition.count) : 1e6;
+  if (!bed) return grains * spec.simulation.duration / spec.simulation.engine.dt;
+  const double dt = spec.preparation_dt.value_or(spec.simulation.engine.dt);
+  return grains * (spec.bed.settle_time_limit + spec.relaxation.duration) / dt;
+}
+
+// A job's --time: twice the longest that finished jobs of its kind took, or twice the
+// estimate from the config; five minutes more for starting and writing.
+std::string estimated_time(const campaign::CampaignPlan& plan, bool bed, int threads) {
+  std::vector<std::filesystem::path> dirs;
+  if (bed)
+    for (const campaign::BedJob& b : plan.beds) dirs.push_back(b.dir);
+  else
+    for (const campaign::RunJob& r : plan.runs) dirs.push_back(r.results());
+  const std::optional<double> measured = longest_wall_time(dirs);
+  const double seconds =
+      measured ? *measured
+               : most_particle_steps(plan, bed) / (kEstimatedRatePerThread * std::max(threads, 1));
+  return slurm_time(2.0 * seconds + 300.0);
+}
+
+}  // namespace
 
 void add_campaign_command(CLI::App& app) {
   struct Options {
@@ -16,6 +84,10 @@ void add_campaign_command(CLI::App& app) {
     bool list = false, list_beds = false, no_summary = false;
     std::optional<int> jobs, threads;
     std::vector<std::string> archived;
+    std::string scheduler, partition, account, time, job;
+    std::optional<int> ranks;
+    std::vector<std::string> sbatch_args;
+    bool status = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -35,6 +107,24 @@ void add_campaign_command(CLI::App& app) {
                   "A folder of finished runs kept elsewhere (e.g. docs/gravities/runs): a run "
                   "found there with this campaign's run.json is not run again, and the summary "
                   "reads it from there (repeatable)");
+  cmd->add_option("--scheduler", o->scheduler,
+                  "Submit the campaign's jobs to a scheduler and return (slurm)")
+      ->check(CLI::IsMember({"slurm"}));
+  cmd->add_flag("--status", o->status,
+                "Each bed's and run's state: done, running, queued, failed (with its log's "
+                "tail) or not submitted");
+  cmd->add_option("--partition", o->partition, "Slurm partition of every job");
+  cmd->add_option("--account", o->account, "Slurm account of every job");
+  cmd->add_option("--time", o->time,
+                  "Slurm time limit of each job ([D-]HH:MM:SS or minutes; default: from the "
+                  "finished jobs, or estimated from the config)");
+  cmd->add_option("--ranks", o->ranks, "MPI ranks (Slurm tasks) of each job (default 1)");
+  cmd->add_option("--sbatch-arg", o->sbatch_args,
+                  "Another #SBATCH option for every job script, e.g. --sbatch-arg=--mem=8G "
+                  "(repeatable)");
+  cmd->add_option("--job", o->job,
+                  "Do one job of the campaign and nothing else: bed:NAME, run:LABEL or summary "
+                  "(what the scheduler's jobs run)");
   set_action(*cmd, [o] {
     campaign::CampaignSpec spec = campaign::read_campaign(o->file);
     if (!o->out.empty()) spec.out_dir = std::filesystem::absolute(o->out);
@@ -45,6 +135,46 @@ void add_campaign_command(CLI::App& app) {
       fail("{}: campaign.base: the impact config {} does not exist", o->file,
            spec.base_config.string());
     const std::filesystem::path exe = campaign::current_executable();
+    if (!o->job.empty()) {
+      campaign::SubprocessRunner runner(exe);
+      std::optional<analysis::SummaryOptions> summary;
+      if (!o->no_summary) summary = spec.summary;
+      campaign::execute_job(plan, runner, o->job, summary, std::cout);
+      return;
+    }
+    if (o->status) {
+      const std::vector<campaign::JobStatus> status = campaign::slurm_status(plan);
+      std::size_t width = 0;
+      for (const campaign::JobStatus& s : status) width = std::max(width, s.what.size());
+      for (const campaign::JobStatus& s : status)
+        fmt::print("{:<{}}  {}{}{}\n", s.what, width, s.state,
+                   s.job.empty() ? "" : " (job " + s.job + ")",
+                   s.detail.empty() ? "" : ": " + s.detail);
+      return;
+    }
+    if (o->scheduler == "slurm") {
+      campaign::SlurmOptions slurm;
+      slurm.executable = exe;
+      slurm.campaign_file = std::filesystem::absolute(o->file);
+      slurm.archived = {o->archived.begin(), o->archived.end()};
+      slurm.summary = !o->no_summary;
+      slurm.partition = o->partition;
+      slurm.account = o->account;
+      slurm.threads = o->threads.value_or(plan.threads_per_job);
+      slurm.ranks = o->ranks.value_or(1);
+      slurm.sbatch_args = o->sbatch_args;
+      slurm.bed_time = o->time.empty() ? estimated_time(plan, true, slurm.threads) : o->time;
+      slurm.run_time = o->time.empty() ? estimated_time(plan, false, slurm.threads) : o->time;
+      slurm.summary_time = o->time.empty() ? "0-00:30:00" : o->time;
+      const campaign::SubmissionReport report = campaign::submit_to_slurm(plan, slurm);
+      for (const std::string& line : report.lines) fmt::print("campaign: {}\n", line);
+      if (!report.failures.empty())
+        fail(
+            "campaign: {} submissions refused:\n  {}\nthe others went on; fix the cause and "
+            "submit again (what is queued, running or finished is left alone)",
+            report.failures.size(), fmt::join(report.failures, "\n  "));
+      return;
+    }
     if (o->list || o->list_beds) {
       if (o->list && o->list_beds) fail("campaign: give --list or --list-beds, not both");
       const campaign::PendingCommands pending =
