@@ -94,6 +94,21 @@ TEST(AdaptiveActivity, IsTheSameOnAnyThreadCountAndAfterAResume) {
   expect_same_motion(one.particles(), resumed.particles());
 }
 
+// Frozen regions skip whole dormant blocks: blocks cut otherwise give the same bits.
+TEST(AdaptiveActivity, WhereTheForceBlocksAreCutChangesNoBit) {
+  const ActivitySettings a = adaptive(0.05);
+  Engine standard = resting_lattice_hit(true, a);
+  standard.run(2000);
+  Engine small = resting_lattice_hit(true, a);
+  small.set_grains_per_block(64);
+  small.rebuild_neighbors();
+  EXPECT_GT(small.force_block_count(), standard.force_block_count());
+  small.run(2000);
+  EXPECT_GT(small.frozen_count(), 0u);
+  EXPECT_EQ(small.frozen_count(), standard.frozen_count());
+  expect_same_motion(standard.particles(), small.particles());
+}
+
 // Back to exact mode every frozen grain wakes, at rest.
 TEST(AdaptiveActivity, BackToExactWakesEveryGrain) {
   Engine engine = resting_lattice_hit(true, adaptive(0.05));

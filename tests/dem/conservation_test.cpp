@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -99,6 +100,34 @@ TEST(Determinism, OneAndTwoThreadsAgree) {
     ASSERT_EQ(one.position[k], two.position[k]) << "particle " << one.id[k];
     ASSERT_EQ(one.angular_velocity[k], two.angular_velocity[k]) << "particle " << one.id[k];
   }
+}
+
+// Each grain sums its pair shares in the order of its partners, whatever block holds them: blocks
+// of about 64 grains, of 1024 (3 of them) and one block of all give the same bits, on one thread
+// and on two. A split of the grains over processes that keeps that order needs no more.
+TEST(Determinism, WhereTheForceBlocksAreCutChangesNoBit) {
+  const std::string config = box_gas(15, 0.4, 0.5, 5e-7, true, Vec3(0, 0, -9.81));
+  auto run_with = [&](std::uint32_t grains_per_block, int threads) {
+    omp_set_num_threads(threads);
+    dem::Engine engine = test::engine_from_toml(config);
+    engine.set_grains_per_block(grains_per_block);
+    engine.rebuild_neighbors();
+    // The cuts asked for: a block reaches at least as far as the partners of the one before.
+    const std::uint32_t blocks = engine.force_block_count();
+    if (grains_per_block == 64) EXPECT_GT(blocks, 20u);
+    if (grains_per_block == dem::ForceBlocks::kGrainsPerBlock) EXPECT_EQ(blocks, 3u);
+    if (grains_per_block > engine.grain_count()) EXPECT_EQ(blocks, 1u);
+    engine.run(1500);
+    std::stringstream state;
+    engine.save(state);
+    return state.str();
+  };
+  const std::string standard = run_with(dem::ForceBlocks::kGrainsPerBlock, 2);
+  for (const auto& [grains, threads] :
+       {std::pair<std::uint32_t, int>{64, 2}, {64, 1}, {100000, 1}, {100000, 2}})
+    EXPECT_TRUE(run_with(grains, threads) == standard)
+        << grains << " grains per block on " << threads << " threads";
+  omp_set_num_threads(omp_get_num_procs());
 }
 
 }  // namespace

@@ -103,6 +103,11 @@ class Engine {
   // Whether a step may kick and drift the grains inside the pair pass (see the top of this
   // file; on by default). Either way gives the same bits: the switch is for tests and timings.
   void allow_drift_in_pair_pass(bool allowed) { drift_in_pair_pass_allowed_ = allowed; }
+  // Force blocks of about `grains` grains from the next rebuild on (ForceBlocks::kGrainsPerBlock
+  // by default). Where the blocks are cut gives the same bits, as a split of the grains over
+  // processes must: the switch is for the tests that check it.
+  void set_grains_per_block(std::uint32_t grains) { blocks_.set_grains_per_block(grains); }
+  std::uint32_t force_block_count() const { return blocks_.count(); }
 
   double time() const { return time_; }
   std::uint64_t steps_done() const { return steps_; }

@@ -8,13 +8,10 @@ namespace gdrag::dem {
 void ForceBlocks::split(const GrainPairList& pairs, std::uint32_t grains) {
   const std::vector<std::uint32_t> old_start = std::move(start_);
   const std::vector<double> old_seconds = std::move(seconds_);
-  // About this many grains per block: enough blocks to share among threads and to follow where
-  // the work is, few enough that a block's pairs rarely force a longer next block.
-  constexpr std::uint32_t kGrainsPerBlock = 1024;
-  constexpr std::uint32_t kMostBlocks = 256;
+  const std::uint32_t grains_per_block = grains_per_block_;
   const std::vector<std::uint32_t>& row_start = pairs.row_start;
   start_.assign(1, 0);
-  const std::uint32_t wanted = std::clamp<std::uint32_t>(grains / kGrainsPerBlock, 1, kMostBlocks);
+  const std::uint32_t wanted = std::clamp<std::uint32_t>(grains / grains_per_block, 1, kMostBlocks);
   auto work_before = [&](std::uint32_t i) {
     return static_cast<std::uint64_t>(row_start[i]) + 4 * static_cast<std::uint64_t>(i);
   };

@@ -18,6 +18,15 @@ namespace gdrag::dem {
 
 class ForceBlocks {
  public:
+  // About this many grains per block: enough blocks to share among threads and to follow where
+  // the work is, few enough that a block's pairs rarely force a longer next block.
+  static constexpr std::uint32_t kGrainsPerBlock = 1024;
+  static constexpr std::uint32_t kMostBlocks = 256;
+
+  // Blocks of about `grains` grains from the next split on (kGrainsPerBlock unless set): where
+  // they are cut changes no result, which the engine's tests check by cutting them otherwise.
+  void set_grains_per_block(std::uint32_t grains) { grains_per_block_ = std::max(grains, 1u); }
+
   // Cuts the grains [0, grains) into blocks from the pair list, of about equal work, and
   // spreads the old blocks' measured times over the new ones (by the grains they share: a
   // rebuild moves grains little in the order), so that the next balance is a measured one.
@@ -56,6 +65,7 @@ class ForceBlocks {
   }
 
  private:
+  std::uint32_t grains_per_block_ = kGrainsPerBlock;
   std::vector<std::uint32_t> start_{0};  // block b: grains [start_[b], start_[b + 1])
   std::vector<std::uint32_t> thread_start_;
   std::vector<double> seconds_;  // time each block's loops took since the last balance
