@@ -67,6 +67,15 @@ class ByteReader {
     at_ += n;
     return s;
   }
+  // The same without a copy: a view into the bytes being read.
+  std::string_view view(std::uint64_t most) {
+    const auto n = value<std::uint64_t>();
+    if (n > most) fail("{} is damaged (a string of {} bytes)", subject_, n);
+    need(n);
+    const std::string_view s = bytes_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
   std::size_t offset() const { return at_; }
   bool at_end() const { return at_ == bytes_.size(); }
   const std::string& subject() const { return subject_; }

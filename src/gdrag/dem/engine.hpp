@@ -163,8 +163,13 @@ class Engine {
   // Checkpoints: the whole state (particles in their current order, neighbor lists, contact
   // history, clocks), so that a loaded engine continues bit-identically to the saved one.
   void save(std::ostream& out) const;
+  // The same bytes appended to `out`, with no copy in between (a checkpoint of a large bed holds
+  // hundreds of MB: each copy is the bed's size again at the peak).
+  void save_to(std::string& out) const;
   // Throws UserError when the data is damaged or not an engine state of this version.
   static Engine load(std::istream& in);
+  // The same from bytes in memory, read in place.
+  static Engine load_from(std::string_view bytes);
 
  private:
   Engine() = default;

@@ -125,7 +125,14 @@ void require(bool ok, const char* what) {
 }  // namespace
 
 void Engine::save(std::ostream& out) const {
-  std::string bytes(kMagic, sizeof kMagic);
+  std::string bytes;
+  save_to(bytes);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) fail("writing the engine state failed");
+}
+
+void Engine::save_to(std::string& bytes) const {
+  bytes.append(kMagic, sizeof kMagic);
   ByteWriter w(bytes);
   w.value(kLayoutVersion);
   save_settings(w, settings_);
@@ -183,15 +190,17 @@ void Engine::save(std::ostream& out) const {
   w.value(classified_);
   w.value(classifications_);
   w.value(wake_rounds_);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) fail("writing the engine state failed");
 }
 
 Engine Engine::load(std::istream& in) {
   const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return load_from(bytes);
+}
+
+Engine Engine::load_from(std::string_view bytes) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     fail("not a gdrag engine state");
-  ByteReader r(std::string_view(bytes).substr(sizeof kMagic), kSubject);
+  ByteReader r(bytes.substr(sizeof kMagic), kSubject);
   const auto version = r.value<std::uint32_t>();
   if (version < kOldestLayoutRead || version > kLayoutVersion)
     fail("engine state layout {} is not one this gdrag reads ({} to {})", version,

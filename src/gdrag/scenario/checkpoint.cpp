@@ -22,13 +22,17 @@ constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'C', 'K', 'P', 'T'};
 
 void write_checkpoint(const std::filesystem::path& file, const io::Json& state,
                       const dem::Engine& engine) {
-  std::ostringstream engine_bytes(std::ios::binary);
-  engine.save(engine_bytes);
+  // One buffer for the whole file: the engine appends its state behind its length, which is
+  // filled in after (a copy of a large bed's state would double the peak memory).
   std::string out(kMagic, sizeof kMagic);
   ByteWriter writer(out);
   writer.value(kCheckpointVersion);
   writer.string(state.dump());
-  writer.string(engine_bytes.str());
+  const std::size_t length_at = out.size();
+  writer.value<std::uint64_t>(0);
+  engine.save_to(out);
+  const std::uint64_t length = out.size() - length_at - sizeof(std::uint64_t);
+  std::memcpy(out.data() + length_at, &length, sizeof length);
   writer.value(fnv1a64(out));
   io::write_file_atomically(
       file, [&](std::ostream& s) { s.write(out.data(), static_cast<std::streamsize>(out.size())); },
@@ -36,11 +40,15 @@ void write_checkpoint(const std::filesystem::path& file, const io::Json& state,
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) fail("{}: cannot open the checkpoint", file.string());
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string bytes = buffer.str();
+  // The file in one buffer, read in place: the engine's state is parsed from a view of it.
+  const std::streamoff size = in.tellg();
+  if (size < 0) fail("{}: cannot read the checkpoint (not a regular file?)", file.string());
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    fail("{}: cannot read the checkpoint", file.string());
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     fail("{}: not a gdrag checkpoint (it does not start with GDRGCKPT)", file.string());
   ByteReader reader(std::string_view(bytes).substr(sizeof kMagic),
@@ -50,7 +58,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     fail("{}: checkpoint format version {}; this gdrag reads version {}", file.string(), version,
          kCheckpointVersion);
   const std::string state_text = reader.string(bytes.size());
-  const std::string engine_bytes = reader.string(bytes.size());
+  const std::string_view engine_bytes = reader.view(bytes.size());
   const std::size_t checked = sizeof kMagic + reader.offset();
   const auto checksum = reader.value<std::uint64_t>();
   if (!reader.at_end())
@@ -61,9 +69,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   io::Json state = io::Json::parse(state_text, nullptr, false);
   if (state.is_discarded() || !state.is_object())
     fail("{}: the checkpoint's scenario state is not a JSON object", file.string());
-  std::istringstream engine_in(engine_bytes, std::ios::binary);
   try {
-    return Checkpoint{std::move(state), dem::Engine::load(engine_in)};
+    return Checkpoint{std::move(state), dem::Engine::load_from(engine_bytes)};
   } catch (const UserError& e) {
     fail("{}: {}", file.string(), e.what());
   }
