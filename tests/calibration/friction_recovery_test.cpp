@@ -35,7 +35,7 @@ TEST(FrictionRecovery, ACalibrationFindsTheFrictionThatMadeItsTarget) {
   const std::string gdrag = GDRAG_BINARY;
   const test::CommandResult truth = test::run_shell(
       gdrag + " run " + (dir / "impact.toml").string() + " --out " + (dir / "truth").string() +
-      " --threads 2 --set materials[0].friction=" + std::to_string(kTruth));
+      " --threads 1 --set materials[0].friction=" + std::to_string(kTruth));
   ASSERT_EQ(truth.exit_code, 0) << truth.output;
   const test::CommandResult fit = test::run_shell("cd " + (dir / "truth").string() + " && " +
                                                   gdrag + " fit trajectory.csv --out FIT.json");
@@ -43,7 +43,7 @@ TEST(FrictionRecovery, ACalibrationFindsTheFrictionThatMadeItsTarget) {
   test::write_text(dir / "calibration.toml", R"(
 base = "impact.toml"
 runs = 7
-threads = 2
+threads = 1
 initial_sets = 3
 [[parameter]]
 key = "materials[0].friction"

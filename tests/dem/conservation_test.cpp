@@ -114,9 +114,13 @@ TEST(Determinism, WhereTheForceBlocksAreCutChangesNoBit) {
     engine.rebuild_neighbors();
     // The cuts asked for: a block reaches at least as far as the partners of the one before.
     const std::uint32_t blocks = engine.force_block_count();
-    if (grains_per_block == 64) EXPECT_GT(blocks, 20u);
-    if (grains_per_block == dem::ForceBlocks::kGrainsPerBlock) EXPECT_EQ(blocks, 3u);
-    if (grains_per_block > engine.grain_count()) EXPECT_EQ(blocks, 1u);
+    if (grains_per_block == 64) {
+      EXPECT_GT(blocks, 20u);
+    } else if (grains_per_block == dem::ForceBlocks::kGrainsPerBlock) {
+      EXPECT_EQ(blocks, 3u);
+    } else {
+      EXPECT_EQ(blocks, 1u);
+    }
     engine.run(1500);
     std::stringstream state;
     engine.save(state);
