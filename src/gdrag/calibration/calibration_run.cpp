@@ -17,14 +17,13 @@
 namespace gdrag::calibration {
 namespace {
 
+using campaign::append_sets;
+using campaign::assignments;
+using campaign::thread_budget;
+using campaign::toml_float;
+
 // Candidates the search and the region are judged on (Halton points in the unit cube).
 constexpr std::size_t kCandidates = 4096;
-
-std::string toml_float(double value) {
-  std::string text = fmt::format("{}", value);
-  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
-  return text;
-}
 
 // A parameter's value at a unit-cube coordinate, rounded to the decimal digit below a
 // ten-thousandth of its range, so that folder labels and --set values read well (0.6, not
@@ -43,24 +42,6 @@ double parameter_value(const Parameter& p, double unit) {
 
 std::string assignment(const std::string& key, double value) {
   return key + "=" + toml_float(value);
-}
-
-std::vector<std::string> assignments(const std::vector<io::ConfigOverride>& overrides) {
-  std::vector<std::string> out;
-  for (const io::ConfigOverride& change : overrides) out.push_back(io::to_assignment(change));
-  return out;
-}
-
-void append_sets(std::vector<std::string>& arguments, const std::vector<std::string>& sets) {
-  for (const std::string& set : sets) {
-    arguments.push_back("--set");
-    arguments.push_back(set);
-  }
-}
-
-int thread_budget(int threads) {
-  if (threads > 0) return threads;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 // Builds each set's campaign plan, reusing a bed wherever the settings that shape it recur.
@@ -114,19 +95,7 @@ class SetPlanner {
       std::vector<std::string> run_sets = sets;
       run_sets.insert(run_sets.end(), impact_sets.begin(), impact_sets.end());
       run_sets.push_back(spec_.v0_key + "=" + toml_float(v0));
-      run.arguments = {
-          "run",       config, "--out", run.dir.string(), "--from", bed.checkpoint.string(),
-          "--threads", threads};
-      append_sets(run.arguments, run_sets);
-      run.labels = {{"label", run.label},
-                    {"bed", run.bed},
-                    {"material", run.material},
-                    {"g_tilde", run.g_tilde},
-                    {"gravity", run.gravity},
-                    {"v0", run.v0},
-                    {"config", config_from_out},
-                    {"from", io::relative_to(bed.checkpoint, out_)},
-                    {"set", run_sets}};
+      campaign::set_run_command(run, bed, config, out_, threads, run_sets);
       plan.runs.push_back(std::move(run));
     }
     return plan;

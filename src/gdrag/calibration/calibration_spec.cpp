@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "gdrag/campaign/campaign_plan.hpp"
 #include "gdrag/campaign/campaign_spec.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/config.hpp"
@@ -24,13 +25,6 @@ Quantity parse_quantity(const io::ConfigTable& table) {
   table.fail_at("quantity", fmt::format("expected \"cgd\", \"kappa\", \"stress_slope\" or "
                                         "\"depth\" (the deepest point), found \"{}\"",
                                         name));
-}
-
-// A TOML float that reads back as the same double (for --set).
-std::string toml_float(double value) {
-  std::string text = fmt::format("{}", value);
-  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
-  return text;
 }
 
 // The base config as one run would read it: the common overrides, then `extra`. Throws the
@@ -205,7 +199,7 @@ CalibrationSpec parse_calibration(const std::string& text, const std::filesystem
   for (const Parameter& p : spec.parameters)
     for (const double value : {p.low, p.high}) {
       try {
-        (void)read_base(spec, {io::make_override(p.key, toml_float(value))});
+        (void)read_base(spec, {io::make_override(p.key, campaign::toml_float(value))});
       } catch (const UserError& error) {
         fail("{}: [[parameter]] {} = {}: {}", file.string(), p.key, value, error.what());
       }

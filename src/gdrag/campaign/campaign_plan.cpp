@@ -7,9 +7,7 @@
 #include "gdrag/io/atomic_file.hpp"
 
 namespace gdrag::campaign {
-namespace {
 
-// A TOML float that reads back as the same double.
 std::string toml_float(double value) {
   std::string text = fmt::format("{}", value);
   if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
@@ -34,7 +32,23 @@ int thread_budget(int threads) {
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-}  // namespace
+void set_run_command(RunJob& run, const BedJob& bed, const std::string& config,
+                     const std::filesystem::path& out_dir, const std::string& threads,
+                     const std::vector<std::string>& sets) {
+  run.arguments = {
+      "run",       config, "--out", run.dir.string(), "--from", bed.checkpoint.string(),
+      "--threads", threads};
+  append_sets(run.arguments, sets);
+  run.labels = {{"label", run.label},
+                {"bed", run.bed},
+                {"material", run.material},
+                {"g_tilde", run.g_tilde},
+                {"gravity", run.gravity},
+                {"v0", run.v0},
+                {"config", io::relative_to(config, out_dir)},
+                {"from", io::relative_to(bed.checkpoint, out_dir)},
+                {"set", sets}};
+}
 
 CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
   CampaignPlan plan;
@@ -95,19 +109,7 @@ CampaignPlan plan_campaign(const CampaignSpec& spec, int jobs, int threads) {
         run.dir = spec.out_dir / "runs" / run.label;
         std::vector<std::string> run_sets = sets;
         run_sets.push_back(spec.v0_key + "=" + toml_float(v0));
-        run.arguments = {
-            "run",       config,      "--out", run.dir.string(), "--from", bed.checkpoint.string(),
-            "--threads", threads_text};
-        append_sets(run.arguments, run_sets);
-        run.labels = {{"label", run.label},
-                      {"bed", run.bed},
-                      {"material", run.material},
-                      {"g_tilde", run.g_tilde},
-                      {"gravity", run.gravity},
-                      {"v0", run.v0},
-                      {"config", config_from_out},
-                      {"from", io::relative_to(bed.checkpoint, spec.out_dir)},
-                      {"set", run_sets}};
+        set_run_command(run, bed, config, spec.out_dir, threads_text, run_sets);
         plan.runs.push_back(std::move(run));
       }
       plan.beds.push_back(std::move(bed));

@@ -79,6 +79,21 @@ std::vector<std::string> prepare_arguments(const BedJob& bed);
 // file): mixing them would be silent nonsense.
 void check_settings(const std::filesystem::path& file, const io::Json& expected);
 
+// What a plan's argument lists are made of, for the campaign and the plans like it (a
+// calibration's sets): a TOML float that reads back as the same double ("0.3", "2.0"); overrides
+// as KEY=VALUE; each of them after a --set; the thread budget (threads, or all cores for 0).
+std::string toml_float(double value);
+std::vector<std::string> assignments(const std::vector<io::ConfigOverride>& overrides);
+void append_sets(std::vector<std::string>& arguments, const std::vector<std::string>& sets);
+int thread_budget(int threads);
+
+// A run's `gdrag run` arguments and its run.json labels, from its fields (label, bed, material,
+// gravity, v0, dir), its bed, the config and the --set assignments; paths in the labels are
+// relative to the plan's output folder.
+void set_run_command(RunJob& run, const BedJob& bed, const std::string& config,
+                     const std::filesystem::path& out_dir, const std::string& threads,
+                     const std::vector<std::string>& sets);
+
 // One line a shell runs: the executable and the arguments, quoted where needed.
 std::string command_line(const std::filesystem::path& executable,
                          const std::vector<std::string>& arguments);
