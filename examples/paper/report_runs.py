@@ -43,11 +43,12 @@ def snapshot_near_depth(run_dir, depth):
     return min(frames, key=lambda f: abs(centre_at(f[0]) - target))[1]
 
 
-def archive(run_dir, dest, gdrag):
-    """scripts/archive-run.sh of a finished run, once: an archived run is kept as it is."""
+def archive(run_dir, dest, gdrag, every=2):
+    """scripts/archive-run.sh of a finished run (every `every`-th trajectory row), once: an
+    archived run is kept as it is."""
     if not dest.exists():
         dest.parent.mkdir(parents=True, exist_ok=True)
-        run([REPO / "scripts" / "archive-run.sh", run_dir, dest],
+        run([REPO / "scripts" / "archive-run.sh", run_dir, dest, every],
             env={**os.environ, "GDRAG": str(gdrag)})
 
 
