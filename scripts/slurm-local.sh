@@ -91,8 +91,11 @@ start() {
   if ! pgrep -x munged > /dev/null; then
     "${sudo_cmd[@]}" munged --force
   fi
-  "${sudo_cmd[@]}" env SLURM_CONF="$conf" slurmctld -f "$conf"
-  "${sudo_cmd[@]}" env SLURM_CONF="$conf" slurmd -f "$conf"
+  # A cold start (-c): jobs of an earlier cluster in this folder, whose daemons were killed
+  # rather than stopped, are forgotten instead of recovered.
+  rm -rf "$dir/spool" && mkdir -p "$dir/spool"
+  "${sudo_cmd[@]}" env SLURM_CONF="$conf" slurmctld -c -f "$conf"
+  "${sudo_cmd[@]}" env SLURM_CONF="$conf" slurmd -c -f "$conf"
   for _ in $(seq 1 50); do
     if answers && SLURM_CONF=$conf sinfo -h -o %T 2>/dev/null | grep -qE "idle|mixed|alloc"; then
       echo "slurm-local: up, $(nproc) CPUs on localhost, partition debug ($conf)"
