@@ -65,11 +65,9 @@ v0 = 1.5  # the truth's launch speed (the fit's v0 is the speed it fits at the o
   ASSERT_GT(j["region"]["points"].get<int>(), 0) << run.output;
   // The region reaches the truth within the tolerance: one run's scatter (1.6 σ at μ = 0.2804)
   // can pull the surrogate's mean beside the truth itself.
-  EXPECT_LE(j["region"]["low"]["materials[0].friction"].get<double>(),
-            kTruth + kRecoveryTolerance)
+  EXPECT_LE(j["region"]["low"]["materials[0].friction"].get<double>(), kTruth + kRecoveryTolerance)
       << run.output;
-  EXPECT_GE(j["region"]["high"]["materials[0].friction"].get<double>(),
-            kTruth - kRecoveryTolerance)
+  EXPECT_GE(j["region"]["high"]["materials[0].friction"].get<double>(), kTruth - kRecoveryTolerance)
       << run.output;
   EXPECT_THAT(run.output, HasSubstr("best: set"));
 }

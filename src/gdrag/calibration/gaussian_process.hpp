@@ -2,11 +2,11 @@
 // Gaussian-process regression of one measured quantity over the unit cube of the calibrated
 // parameters: a linear mean (least squares, once there are more points than its coefficients;
 // a constant before), so that a response near a plane, as most are over a calibration's range,
-// is not pulled back to its average between the runs; a squared-exponential kernel with one length per parameter, and
-// each observation's own noise (its fit's error) plus a nugget for what the errors leave out
-// (bed-to-bed scatter, correlated residuals). The hyperparameters are chosen by the marginal
-// likelihood over a fixed grid, so that a fit is deterministic: the same runs give the same
-// surrogate, and a resumed calibration picks the same next set.
+// is not pulled back to its average between the runs; a squared-exponential kernel with one length
+// per parameter, and each observation's own noise (its fit's error) plus a nugget for what the
+// errors leave out (bed-to-bed scatter, correlated residuals). The hyperparameters are chosen by
+// the marginal likelihood over a fixed grid, so that a fit is deterministic: the same runs give the
+// same surrogate, and a resumed calibration picks the same next set.
 #include <vector>
 
 #include <Eigen/Dense>
