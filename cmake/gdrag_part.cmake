@@ -10,9 +10,10 @@ function(gdrag_add_part name)
 endfunction()
 
 # One GoogleTest executable per part; ctest sees every test case on its own. TIMEOUT (seconds)
-# replaces the preset's default for tests that wait on something outside (a scheduler).
+# replaces the preset's default for tests that wait on something outside (a scheduler);
+# FIXTURE names a CTest fixture every test case requires (one that starts that something).
 function(gdrag_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;FIXTURE" "SOURCES;DEPENDS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main GTest::gmock)
@@ -20,11 +21,14 @@ function(gdrag_add_test name)
     GDRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GDRAG_BINARY="$<TARGET_FILE:gdrag>")
   add_dependencies(test_${name} gdrag)
+  set(properties LABELS ${name})
   if(ARG_TIMEOUT)
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name} TIMEOUT ${ARG_TIMEOUT})
-  else()
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+    list(APPEND properties TIMEOUT ${ARG_TIMEOUT})
   endif()
+  if(ARG_FIXTURE)
+    list(APPEND properties FIXTURES_REQUIRED ${ARG_FIXTURE})
+  endif()
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 # The `gdrag` subcommands: every src/gdrag/cli/NAME_command.cpp defines

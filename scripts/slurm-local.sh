@@ -3,9 +3,13 @@
 # for its tests: munged, slurmctld and slurmd run as plain background daemons (no systemd, no
 # cgroups), with one node "localhost" holding this machine's CPUs and one partition "debug".
 #
-#   scripts/slurm-local.sh start [--install]   start it (--install: Debian's slurm-wlm, munge)
+#   scripts/slurm-local.sh install             Debian's slurm-wlm and munge
+#   scripts/slurm-local.sh start [--install]   start it (--install: install first)
 #   scripts/slurm-local.sh stop                stop it and forget its jobs
 #   scripts/slurm-local.sh status              exit 0 when it answers
+#   scripts/slurm-local.sh start --for-tests   the Slurm tests' fixture: start it when Slurm is
+#                                              installed and none answers, and mark it as theirs
+#   scripts/slurm-local.sh stop --for-tests    stop it only when the fixture started it
 #
 # The state lives in $GDRAG_SLURM_DIR (default /tmp/gdrag-slurm): slurm.conf, logs, spool.
 # Clients find the cluster through SLURM_CONF, or through /etc/slurm/slurm.conf, which start
@@ -17,7 +21,8 @@ system_conf=/etc/slurm/slurm.conf
 sudo_cmd=()
 if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
 
-usage() { echo "usage: $0 start [--install] | stop | status" >&2; exit 2; }
+usage() { echo "usage: $0 install | start [--install | --for-tests] | stop [--for-tests] | status" >&2; exit 2; }
+marker=$dir/started-for-tests
 
 install_packages() {
   local missing=()
@@ -73,9 +78,15 @@ CONF
 }
 
 start() {
+  local for_tests=false
   [[ ${1:-} == --install ]] && install_packages
+  [[ ${1:-} == --for-tests ]] && for_tests=true
   for tool in munged slurmctld slurmd scontrol; do
-    command -v "$tool" > /dev/null || { echo "$0: $tool not found: run '$0 start --install'" >&2; exit 1; }
+    if ! command -v "$tool" > /dev/null; then
+      if $for_tests; then echo "slurm-local: $tool not installed: the Slurm tests skip"; return; fi
+      echo "$0: $tool not found: run '$0 start --install'" >&2
+      exit 1
+    fi
   done
   if answers; then echo "slurm-local: already running ($conf)"; return; fi
   write_config
@@ -90,6 +101,7 @@ start() {
   fi
   if ! pgrep -x munged > /dev/null; then
     "${sudo_cmd[@]}" munged --force
+    touch "$dir/munged-started"  # stop ends it too
   fi
   # A cold start (-c): jobs of an earlier cluster in this folder, whose daemons were killed
   # rather than stopped, are forgotten instead of recovered.
@@ -99,6 +111,7 @@ start() {
   for _ in $(seq 1 50); do
     if answers && SLURM_CONF=$conf sinfo -h -o %T 2>/dev/null | grep -qE "idle|mixed|alloc"; then
       echo "slurm-local: up, $(nproc) CPUs on localhost, partition debug ($conf)"
+      if $for_tests; then touch "$marker"; fi
       return
     fi
     sleep 0.2
@@ -108,12 +121,16 @@ start() {
 }
 
 stop() {
-  for pidfile in "$dir/slurmd.pid" "$dir/slurmctld.pid"; do
-    if [[ -f $pidfile ]]; then
-      "${sudo_cmd[@]}" kill "$(cat "$pidfile")" 2> /dev/null || true
-    fi
+  if [[ ${1:-} == --for-tests && ! -f $marker ]]; then return; fi
+  # The daemons started with this config (slurmctld has a helper process of its own), then
+  # munged when start started it; each given up to 5 s to end before it is killed.
+  local patterns=("slurmd -c -f $conf" "slurmctld -c -f $conf")
+  [[ -f $dir/munged-started ]] && patterns+=("munged --force")
+  for pattern in "${patterns[@]}"; do
+    "${sudo_cmd[@]}" pkill -f -- "$pattern" 2> /dev/null || true
+    for _ in $(seq 1 25); do pgrep -f -- "$pattern" > /dev/null || break; sleep 0.2; done
+    "${sudo_cmd[@]}" pkill -KILL -f -- "$pattern" 2> /dev/null || true
   done
-  sleep 1
   if [[ -L $system_conf && $(readlink "$system_conf") == "$conf" ]]; then
     "${sudo_cmd[@]}" rm -f "$system_conf"
   fi
@@ -122,8 +139,9 @@ stop() {
 }
 
 case ${1:-} in
+  install) install_packages ;;
   start) shift; start "$@" ;;
-  stop) stop ;;
+  stop) shift; stop "$@" ;;
   status) answers ;;
   *) usage ;;
 esac
