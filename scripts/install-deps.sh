@@ -9,10 +9,11 @@ packages=(
   libcli11-dev libtomlplusplus-dev libeigen3-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libopencv-dev gnuplot-nox
   pybind11-dev python3-dev python3-numpy python3-pytest python3-venv
+  libopenmpi-dev openmpi-bin
 )
 for option in "$@"; do
   case $option in
-    --peers) packages+=(liggghts lammps openmpi-bin hyperfine) ;;
+    --peers) packages+=(liggghts lammps hyperfine) ;;
     --sanitizers) packages+=(clang libclang-rt-14-dev libfuzzer-14-dev libomp-dev) ;;
     *) echo "install-deps.sh: unknown option '$option' (--peers, --sanitizers)" >&2; exit 2 ;;
   esac

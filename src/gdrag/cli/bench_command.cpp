@@ -4,6 +4,7 @@
 #include "gdrag/cli/impact_report.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/config.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/impact_run.hpp"
 #include "gdrag/scenario/impact_spec.hpp"
 #include "gdrag/scenario/run.hpp"
@@ -31,33 +32,41 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--from", o->from,
                       "Impact configs: the bed checkpoint to start from (else it is prepared)");
   add_override_option(*command, o->overrides);
-  set_action(*command, [o] {
-    const io::ConfigDocument document = load_config(o->config, o->overrides);
-    scenario::BenchResult r;
-    double dt = 0.0;
-    if (scenario::is_impact_config(document)) {
-      const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
-      document.root().reject_unknown_keys();
-      std::optional<std::filesystem::path> from;
-      if (!o->from.empty()) from = o->from;
-      r = scenario::bench_impact(spec, from, o->steps, o->warmup, o->threads);
-      dt = spec.simulation.engine.dt;
-    } else {
-      if (!o->from.empty()) fail("--from: '{}' is not an impact config", o->config);
-      const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
-      document.root().reject_unknown_keys();
-      r = scenario::bench_simulation(spec, o->steps, o->warmup, o->threads);
-      dt = spec.engine.dt;
-    }
-    fmt::print("gdrag bench: {} particles, {} steps after {} warm-up, {} threads, dt = {:.4g} s\n",
-               r.particles, r.steps, o->warmup, r.threads, dt);
-    fmt::print(
-        "  {:.3f} s wall time; {} list rebuilds, {} large-list refreshes; {} steps drifted in the "
-        "pair pass; {} contacts at the end\n",
-        r.wall_time, r.neighbors.rebuilds, r.neighbors.large_refreshes, r.drifts_in_pair_pass,
-        r.contacts);
-    fmt::print("particle-steps/s: {:.4g}\n", r.particle_steps_per_second);
-  });
+  set_action(
+      *command,
+      [o] {
+        const io::ConfigDocument document = load_config(o->config, o->overrides);
+        scenario::BenchResult r;
+        double dt = 0.0;
+        if (scenario::is_impact_config(document)) {
+          refuse_impacts_over_ranks("bench");
+          const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
+          document.root().reject_unknown_keys();
+          std::optional<std::filesystem::path> from;
+          if (!o->from.empty()) from = o->from;
+          r = scenario::bench_impact(spec, from, o->steps, o->warmup, o->threads);
+          dt = spec.simulation.engine.dt;
+        } else {
+          if (!o->from.empty()) fail("--from: '{}' is not an impact config", o->config);
+          const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
+          document.root().reject_unknown_keys();
+          r = scenario::bench_simulation(spec, o->steps, o->warmup, o->threads);
+          dt = spec.engine.dt;
+        }
+        if (!parallel::Communicator::world().root()) return;  // rank 0 speaks for the run
+        fmt::print(
+            "gdrag bench: {} particles, {} steps after {} warm-up, {}{} threads, dt = {:.4g} s\n",
+            r.particles, r.steps, o->warmup,
+            r.ranks > 1 ? fmt::format("{} ranks × ", r.ranks) : std::string(), r.threads, dt);
+        fmt::print(
+            "  {:.3f} s wall time; {} list rebuilds, {} large-list refreshes; {} steps drifted in "
+            "the "
+            "pair pass; {} contacts at the end\n",
+            r.wall_time, r.neighbors.rebuilds, r.neighbors.large_refreshes, r.drifts_in_pair_pass,
+            r.contacts);
+        fmt::print("particle-steps/s: {:.4g}\n", r.particle_steps_per_second);
+      },
+      Ranks::many);
 }
 
 }  // namespace gdrag::cli

@@ -1,23 +1,50 @@
 #include "gdrag/cli/cli_support.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <string>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/core/interrupt.hpp"
+#include "gdrag/parallel/communicator.hpp"
 
 namespace gdrag::cli {
 
+namespace {
+
+// An error on one rank of several: the others may be waiting for it, so it ends them all.
+// Rank 0 says it at once; another rank waits a moment first, so that an error every rank meets
+// (a bad config) is said once, by rank 0, before the run ends; one met by one rank alone is
+// still said, by that rank, and the run ends within seconds either way.
+[[noreturn]] void end_every_rank(const std::string& message, int code) {
+  const parallel::Communicator& world = parallel::Communicator::world();
+  if (!world.root()) std::this_thread::sleep_for(std::chrono::seconds(2));
+  const std::string where =
+      world.root() ? std::string() : fmt::format(" (rank {} of {})", world.rank(), world.size());
+  fmt::print(stderr, "gdrag{}: {}\n", where, message);
+  std::fflush(stderr);
+  world.abort(code);
+}
+
+}  // namespace
+
 int guarded(const std::function<void()>& body) {
+  const bool spread = parallel::Communicator::world().distributed();
   try {
     body();
     return 0;
   } catch (const UserError& error) {
+    if (spread) end_every_rank(fmt::format("error: {}", error.what()), 1);
     fmt::print(stderr, "gdrag: error: {}\n", error.what());
     return 1;
   } catch (const Interrupted& interrupted) {
+    // Spread over ranks, all stop together (they agree on it), and rank 0 says so.
+    if (spread && !parallel::Communicator::world().root()) return 128 + interrupted.signal();
     fmt::print(stderr,
                "gdrag: {}: every file written is whole; `gdrag run` and `gdrag prepare` go on "
                "from the checkpoint just written with the same command and --resume, "
@@ -25,14 +52,32 @@ int guarded(const std::function<void()>& body) {
                interrupted.what());
     return 128 + interrupted.signal();
   } catch (const std::exception& error) {
+    if (spread) end_every_rank(fmt::format("internal error (please report): {}", error.what()), 3);
     fmt::print(stderr, "gdrag: internal error (please report): {}\n", error.what());
     return 3;
   }
 }
 
-void set_action(CLI::App& command, std::function<void()> body) {
-  command.callback([body = std::move(body)] {
-    const int code = guarded(body);
+void refuse_impacts_over_ranks(const char* command) {
+  const parallel::Communicator& world = parallel::Communicator::world();
+  if (world.distributed())
+    fail(
+        "gdrag {}: impacts (a projectile) do not spread over ranks yet; run this config as one "
+        "process (without mpirun), or a plain simulation on {} ranks",
+        command, world.size());
+}
+
+void set_action(CLI::App& command, std::function<void()> body, Ranks ranks) {
+  command.callback([body = std::move(body), ranks, name = command.get_name()] {
+    const int code = guarded([&] {
+      const parallel::Communicator& world = parallel::Communicator::world();
+      if (ranks == Ranks::one && world.distributed())
+        fail(
+            "gdrag {} runs as one process, not on {} ranks: start it without mpirun or srun "
+            "(`gdrag run` and `gdrag bench` of a plain simulation spread over ranks)",
+            name, world.size());
+      body();
+    });
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -6,8 +6,11 @@
 #include "gdrag/cli/command_registry.hpp"
 #include "gdrag/core/interrupt.hpp"
 #include "gdrag/core/version.hpp"
+#include "gdrag/parallel/communicator.hpp"
 
 int main(int argc, char** argv) {
+  // Under mpirun or srun each rank is one of the run's processes (docs/parallel.md).
+  const gdrag::parallel::Session mpi(argc, argv);
   // Past a file-size limit (ulimit -f, a quota) a write then fails with EFBIG, which the atomic
   // writer reports and cleans up after, instead of the signal killing gdrag mid-file.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -7,6 +7,7 @@
 #include "gdrag/cli/impact_report.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/config.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/impact_spec.hpp"
 #include "gdrag/scenario/run.hpp"
 #include "gdrag/scenario/simulation_spec.hpp"
@@ -26,14 +27,18 @@ void run_plain(const io::ConfigDocument& document, const RunArguments& args) {
   const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
   document.root().reject_unknown_keys();
   const scenario::RunResult result = scenario::run_simulation(spec, args.run);
+  if (!parallel::Communicator::world().root()) return;  // rank 0 speaks for the run
   fmt::print(
       "gdrag run: {} particles, {} walls, dt = {:.4g} s ({:.3g} of the Rayleigh time), {} "
       "steps\n",
       spec.particles.size(), spec.walls.size(), spec.engine.dt, spec.engine.dt / spec.rayleigh_time,
       result.steps);
-  fmt::print("  simulated {:.6g} s in {:.3f} s wall time on {} threads: {:.3g} particle-steps/s\n",
-             result.simulated_time, result.wall_time, result.summary["threads"].get<int>(),
-             result.particle_steps_per_second);
+  const int ranks = result.summary["ranks"].get<int>();
+  fmt::print(
+      "  simulated {:.6g} s in {:.3f} s wall time on {}{} threads: {:.3g} particle-steps/s\n",
+      result.simulated_time, result.wall_time,
+      ranks > 1 ? fmt::format("{} ranks × ", ranks) : std::string(),
+      result.summary["threads"].get<int>(), result.particle_steps_per_second);
   fmt::print("  wrote {}/particles.csv and summary.json\n", args.run.out_dir.string());
 }
 
@@ -54,22 +59,26 @@ void add_run_command(CLI::App& app) {
   command->add_flag("--resume", args->run.resume,
                     "Continue the interrupted run in --out from its newest checkpoint (same "
                     "config and --from; the threads may differ)");
-  set_action(*command, [args] {
-    const io::ConfigDocument document = load_config(args->config, args->overrides);
-    if (scenario::is_impact_config(document)) {
-      run_impact_and_report(document,
-                            impact_options(args->run.out_dir, args->run.threads, args->from,
-                                           args->quiet, args->run.resume),
-                            ImpactStages::all);
-    } else {
-      if (!args->from.empty())
-        fail(
-            "--from: '{}' is not an impact config ([container], [bed] count, fill_height or "
-            "checkpoint, [relaxation] or [projectile])",
-            args->config);
-      run_plain(document, *args);
-    }
-  });
+  set_action(
+      *command,
+      [args] {
+        const io::ConfigDocument document = load_config(args->config, args->overrides);
+        if (scenario::is_impact_config(document)) {
+          refuse_impacts_over_ranks("run");
+          run_impact_and_report(document,
+                                impact_options(args->run.out_dir, args->run.threads, args->from,
+                                               args->quiet, args->run.resume),
+                                ImpactStages::all);
+        } else {
+          if (!args->from.empty())
+            fail(
+                "--from: '{}' is not an impact config ([container], [bed] count, fill_height or "
+                "checkpoint, [relaxation] or [projectile])",
+                args->config);
+          run_plain(document, *args);
+        }
+      },
+      Ranks::many);
 }
 
 }  // namespace gdrag::cli

@@ -38,6 +38,10 @@ bool interrupt_requested() {
   return requested_signal != 0;
 }
 
+int interrupt_signal() {
+  return requested_signal;
+}
+
 void throw_if_interrupted() {
   if (requested_signal != 0) throw Interrupted(requested_signal);
 }

@@ -35,6 +35,8 @@ class ScopedInterruptHandlers {
   void (*previous_terminate_)(int);
 };
 bool interrupt_requested();
+// The signal that asked (SIGINT or SIGTERM), or 0.
+int interrupt_signal();
 // Throws Interrupted when a signal has asked for it.
 void throw_if_interrupted();
 

@@ -3,18 +3,26 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace gdrag::dem {
 
 CellGrid::Cell CellGrid::cell_of(const Vec3& x) const {
   const double inv = 1.0 / cell_size_;
   Cell c;
-  for (int a = 0; a < 3; ++a) {
+  for (int a = 0; a < 2; ++a) {
     const int axis = axes_[a];
     c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>((x[axis] - origin_[axis]) * inv), 0,
                                     count_[a] - 1);
   }
+  c[2] = std::clamp<std::int64_t>(plane_of(x) - first_plane_, 0, count_[2] - 1);
   return c;
+}
+
+std::int64_t CellGrid::plane_of(const Vec3& x) const {
+  const int axis = axes_[2];
+  return std::clamp<std::int64_t>(
+      static_cast<std::int64_t>((x[axis] - origin_[axis]) * (1.0 / cell_size_)), 0, planes_ - 1);
 }
 
 std::vector<std::uint32_t> CellGrid::bin(const std::vector<Vec3>& position, std::uint32_t grains,
@@ -25,12 +33,19 @@ std::vector<std::uint32_t> CellGrid::bin(const std::vector<Vec3>& position, std:
     lo = lo.cwiseMin(position[k]);
     hi = hi.cwiseMax(position[k]);
   }
-  if (grains == 0) lo = hi = Vec3::Zero();
+  shape(lo, hi, grains, largest_grain_radius, skin);
+  return bin_shaped(position, grains);
+}
+
+void CellGrid::shape(const Vec3& box_lo, const Vec3& box_hi, std::uint64_t grain_total,
+                     double largest_grain_radius, double skin) {
+  const Vec3 lo = grain_total == 0 ? Vec3::Zero() : box_lo;
+  const Vec3 hi = grain_total == 0 ? Vec3::Zero() : box_hi;
   // A cell holds any grain pair within reach: the largest grain diameter plus the skin. In a
   // dilute state the box can be huge; the cells then grow so that there are at most ~2 per grain.
   cell_size_ = 2 * largest_grain_radius + skin;
   const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-12));
-  const double max_cells = 2.0 * grains + 64.0;
+  const double max_cells = 2.0 * static_cast<double>(grain_total) + 64.0;
   const double cells = (extent / cell_size_).array().floor().matrix().cwiseMax(Vec3::Zero()).prod();
   if (cells > max_cells) cell_size_ *= std::cbrt(cells / max_cells) * 1.01;
   origin_ = lo;
@@ -39,7 +54,7 @@ std::vector<std::uint32_t> CellGrid::bin(const std::vector<Vec3>& position, std:
   // The axis with most cells varies slowest. A pair then reaches at most one layer of the other
   // two axes ahead in the order, and a layer's grains are what the pair loop must keep in cache
   // (in the paper's cylinder, 0.31 m wide and 0.2 m deep, the layer is two thirds of a
-  // horizontal one). Ties keep z slowest.
+  // horizontal one). Ties keep z slowest. Split over processes, the slabs are cut across it.
   int slowest = 2;
   for (int a : {1, 0})
     if (count[a] > count[slowest]) slowest = a;
@@ -47,8 +62,18 @@ std::vector<std::uint32_t> CellGrid::bin(const std::vector<Vec3>& position, std:
           : slowest == 1 ? std::array{0, 2, 1}
                          : std::array{1, 2, 0};
   for (int a = 0; a < 3; ++a) count_[a] = count[axes_[a]];
-  const std::int64_t cell_count = count_[0] * count_[1] * count_[2];
+  planes_ = count_[2];
+  first_plane_ = 0;
+}
 
+void CellGrid::keep_planes(std::int64_t first, std::int64_t end) {
+  first_plane_ = first;
+  count_[2] = std::max<std::int64_t>(end - first, 1);
+}
+
+std::vector<std::uint32_t> CellGrid::bin_shaped(const std::vector<Vec3>& position,
+                                                std::uint32_t grains) {
+  const std::int64_t cell_count = count_[0] * count_[1] * count_[2];
   std::vector<std::uint32_t> cell_of_grain(grains);
   for (std::uint32_t k = 0; k < grains; ++k)
     cell_of_grain[k] = static_cast<std::uint32_t>(index(cell_of(position[k])));
@@ -61,6 +86,42 @@ std::vector<std::uint32_t> CellGrid::bin(const std::vector<Vec3>& position, std:
   for (std::uint32_t k = 0; k < grains; ++k) order[fill[cell_of_grain[k]]++] = k;
   for (std::uint32_t k = grains; k < position.size(); ++k) order[k] = k;
   return order;
+}
+
+std::vector<std::uint32_t> CellGrid::grains_per_cell(std::int64_t first, std::int64_t end) const {
+  const std::int64_t layer = count_[0] * count_[1];
+  std::vector<std::uint32_t> counts;
+  for (std::int64_t c = (first - first_plane_) * layer; c < (end - first_plane_) * layer; ++c)
+    counts.push_back(cell_start_[c + 1] - cell_start_[c]);
+  return counts;
+}
+
+CellGrid CellGrid::whole(const std::vector<std::uint32_t>& grains_per_cell) const {
+  CellGrid grid = *this;
+  grid.first_plane_ = 0;
+  grid.count_[2] = planes_;
+  grid.cell_start_.assign(grains_per_cell.size() + 1, 0);
+  for (std::size_t c = 0; c < grains_per_cell.size(); ++c)
+    grid.cell_start_[c + 1] = grid.cell_start_[c] + grains_per_cell[c];
+  grid.order_.resize(grid.cell_start_.back());
+  std::iota(grid.order_.begin(), grid.order_.end(), 0u);
+  return grid;
+}
+
+CellGrid CellGrid::planes_between(std::int64_t first, std::int64_t end) const {
+  CellGrid grid = *this;
+  grid.keep_planes(first, end);
+  const std::int64_t layer = count_[0] * count_[1];
+  const std::int64_t from = (first - first_plane_) * layer;
+  const std::int64_t cells = first < end ? (end - first) * layer : layer;
+  grid.cell_start_.assign(cells + 1, 0);
+  if (first < end) {
+    const std::uint32_t base = cell_start_[from];
+    for (std::int64_t c = 0; c <= cells; ++c) grid.cell_start_[c] = cell_start_[from + c] - base;
+  }
+  grid.order_.resize(grid.cell_start_.back());
+  std::iota(grid.order_.begin(), grid.order_.end(), 0u);
+  return grid;
 }
 
 void CellGrid::save(ByteWriter& out) const {
@@ -83,6 +144,8 @@ void CellGrid::load(ByteReader& in, std::uint32_t layout_version, std::uint32_t 
   std::sort(axes.begin(), axes.end());
   require(axes == std::array{0, 1, 2});
   for (std::int64_t& n : count_) n = in.value<std::int64_t>();
+  planes_ = count_[2];
+  first_plane_ = 0;
   const std::uint64_t most = std::uint64_t{1} << 34;
   cell_start_ = in.vector<std::uint32_t>(most);
   order_ = in.vector<std::uint32_t>(most);

@@ -21,6 +21,24 @@ class CellGrid {
   // grains by cell (in their index order within a cell), then the others in place.
   std::vector<std::uint32_t> bin(const std::vector<Vec3>& position, std::uint32_t grains,
                                  double largest_grain_radius, double skin);
+  // bin() in its two halves, for grains spread over processes: the grid over the box [lo, hi]
+  // of all `grain_total` grains, then the binning of the ones here.
+  void shape(const Vec3& lo, const Vec3& hi, std::uint64_t grain_total, double largest_grain_radius,
+             double skin);
+  std::vector<std::uint32_t> bin_shaped(const std::vector<Vec3>& position, std::uint32_t grains);
+  // From the next bin_shaped() on, the grid holds the planes [first, end) of its slowest axis
+  // only (a process's slab and the planes beside it), each cell where the whole grid has it.
+  void keep_planes(std::int64_t first, std::int64_t end);
+  // Planes along the slowest axis of the whole grid, and the plane of a point in it.
+  std::int64_t planes() const { return planes_; }
+  std::int64_t plane_of(const Vec3& x) const;
+  std::int64_t first_plane() const { return first_plane_; }
+  // Grains in each cell of the planes [first, end) held here (fastest axis first).
+  std::vector<std::uint32_t> grains_per_cell(std::int64_t first, std::int64_t end) const;
+  // The whole grid, sorted, from the grains in every cell of it: what one process holds.
+  CellGrid whole(const std::vector<std::uint32_t>& grains_per_cell) const;
+  // The planes [first, end) of this sorted grid, their grains renumbered from 0.
+  CellGrid planes_between(std::int64_t first, std::int64_t end) const;
   // The order in which the cells hold the grains: bin()'s, or the identity once the grains
   // have been sorted by it.
   void set_order(std::vector<std::uint32_t> grain_order) { order_ = std::move(grain_order); }
@@ -52,8 +70,10 @@ class CellGrid {
  private:
   Vec3 origin_ = Vec3::Zero();
   double cell_size_ = 0.0;
-  std::array<int, 3> axes_ = {0, 1, 2};  // the box's axis along each grid axis
-  std::array<std::int64_t, 3> count_ = {1, 1, 1};
+  std::array<int, 3> axes_ = {0, 1, 2};            // the box's axis along each grid axis
+  std::array<std::int64_t, 3> count_ = {1, 1, 1};  // held here (count_[2]: planes kept)
+  std::int64_t planes_ = 1;                        // along the slowest axis, in the whole grid
+  std::int64_t first_plane_ = 0;                   // the first plane held here
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> order_;
 };
@@ -65,15 +85,21 @@ void CellGrid::for_each_grain_near(const Vec3& x, double reach, Visit&& visit) c
   std::int64_t lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     const int axis = axes_[a];
+    // In the whole grid's cells, then those held here (planes along the slowest axis).
+    const std::int64_t whole = a == 2 ? planes_ : count_[a];
+    const std::int64_t shift = a == 2 ? first_plane_ : 0;
     lo[a] = static_cast<std::int64_t>(std::floor((x[axis] - reach - origin_[axis]) * inv));
     hi[a] = static_cast<std::int64_t>(std::floor((x[axis] + reach - origin_[axis]) * inv));
-    if (hi[a] < 0 || lo[a] > count_[a] - 1) {
-      lo[a] = std::clamp<std::int64_t>(lo[a], 0, count_[a] - 1);
-      hi[a] = std::clamp<std::int64_t>(hi[a], 0, count_[a] - 1);
+    if (hi[a] < 0 || lo[a] > whole - 1) {
+      lo[a] = std::clamp<std::int64_t>(lo[a], 0, whole - 1);
+      hi[a] = std::clamp<std::int64_t>(hi[a], 0, whole - 1);
     } else {
       lo[a] = std::max<std::int64_t>(lo[a], 0);
-      hi[a] = std::min(hi[a], count_[a] - 1);
+      hi[a] = std::min(hi[a], whole - 1);
     }
+    lo[a] = std::max<std::int64_t>(lo[a] - shift, 0);
+    hi[a] = std::min(hi[a] - shift, count_[a] - 1);
+    if (lo[a] > hi[a]) return;  // beyond the planes held here
   }
   for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
     for (std::int64_t y = lo[1]; y <= hi[1]; ++y)

@@ -1,6 +1,9 @@
 // What the engine reports about its state: contacts, energy, momentum.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#include "gdrag/core/bytes.hpp"
 
 #include "gdrag/dem/contact_models.hpp"
 #include "gdrag/dem/engine.hpp"
@@ -70,6 +73,18 @@ std::vector<ContactRecord> Engine::contacts() const {
 }
 
 std::size_t Engine::contact_count() const {
+  if (distributed()) {
+    // Each contact once: a pair in its row grain's rank, a wall contact in its grain's.
+    const Decomposition& d = decomposition_;
+    std::uint64_t count = d.comm->root() ? large_extra_history_.size() : 0;
+    for (std::uint32_t q = pairs_.row_start[d.owned_begin]; q < pairs_.row_start[d.owned_end]; ++q)
+      count += pairs_.overlap[q] > 0;
+    for (const ContactList& list : wall_lists_)
+      for (std::size_t entry = 0; entry < list.size(); ++entry)
+        count += list.overlap[entry] > 0 && list.grain[entry] >= d.owned_begin &&
+                 list.grain[entry] < d.owned_end;
+    return d.comm->sum(count);
+  }
   std::size_t count = large_extra_history_.size();
   for (double d : pairs_.overlap) count += d > 0;
   for (const LargeList& list : large_lists_)
@@ -83,41 +98,103 @@ std::size_t Engine::resting_count() const {
   return activity_.resting();
 }
 
-EnergyReport Engine::energy() const {
-  EnergyReport report;
-  for (std::size_t k = 0; k < p_.size(); ++k) {
-    if (p_.inv_mass[k] == 0) continue;
-    report.translational += 0.5 * p_.mass[k] * p_.velocity[k].squaredNorm();
-    report.rotational += 0.5 / p_.inv_inertia[k] * p_.angular_velocity[k].squaredNorm();
-    report.gravitational -= p_.mass[k] * settings_.gravity.dot(p_.position[k]);
-  }
+// The terms of energy() of the grains [begin, end) (their pair rows and wall contacts) and,
+// with `large`, of the large particles (their lists too), each kind in the order one process
+// adds it.
+Engine::EnergyTerms Engine::energy_terms(std::uint32_t begin, std::uint32_t end, bool large) const {
+  EnergyTerms terms;
+  terms.walls.resize(walls_.size());
+  auto particle = [&](std::size_t k) {
+    if (p_.inv_mass[k] == 0) return;
+    terms.particles.push_back(0.5 * p_.mass[k] * p_.velocity[k].squaredNorm());
+    terms.particles.push_back(0.5 / p_.inv_inertia[k] * p_.angular_velocity[k].squaredNorm());
+    terms.particles.push_back(-(p_.mass[k] * settings_.gravity.dot(p_.position[k])));
+  };
+  for (std::uint32_t k = begin; k < end; ++k) particle(k);
+  if (large)
+    for (std::size_t k = grain_count_; k < p_.size(); ++k) particle(k);
   // Stored in the contacts' springs, as the contact model counts it.
   with_contact_model(settings_.contact, [&](const auto& model) {
-    auto pair_spring = [&](std::uint32_t i, std::uint32_t j, const ContactHistory& history) {
+    auto pair_spring = [&](std::uint32_t i, std::uint32_t j, const ContactHistory& history,
+                           std::vector<double>& to) {
       const double overlap = p_.radius[i] + p_.radius[j] - (p_.position[i] - p_.position[j]).norm();
       if (overlap <= 0 || p_.inv_mass[i] + p_.inv_mass[j] == 0) return;  // fixed pairs: no contact
       const double effective_radius = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
       const double effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
-      report.elastic += model.elastic_energy(materials_.pair(p_.material[i], p_.material[j]),
-                                             effective_radius, effective_mass, overlap, history);
+      to.push_back(model.elastic_energy(materials_.pair(p_.material[i], p_.material[j]),
+                                        effective_radius, effective_mass, overlap, history));
     };
-    for (std::uint32_t i = 0; i < grain_count_; ++i)
+    for (std::uint32_t i = begin; i < end; ++i)
       for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k)
-        pair_spring(i, pairs_.partner[k], ContactHistory{pairs_.shear[k], Vec3::Zero()});
-    for (const LargeList& list : large_lists_)
-      for (std::size_t entry = 0; entry < list.size(); ++entry)
-        pair_spring(list.owner, list.grain[entry], list.history[entry]);
+        pair_spring(i, pairs_.partner[k], ContactHistory{pairs_.shear[k], Vec3::Zero()},
+                    terms.pairs);
+    if (large)
+      for (const LargeList& list : large_lists_)
+        for (std::size_t entry = 0; entry < list.size(); ++entry)
+          pair_spring(list.owner, list.grain[entry], list.history[entry], terms.large);
     for (std::size_t w = 0; w < walls_.size(); ++w)
       for (std::size_t entry = 0; entry < wall_lists_[w].size(); ++entry) {
         const std::uint32_t k = wall_lists_[w].grain[entry];
+        if (k < begin || k >= end) continue;
         Vec3 normal;
         const double overlap = p_.radius[k] - walls_[w].gap(p_.position[k], normal);
         if (overlap <= 0 || p_.inv_mass[k] == 0) continue;
-        report.elastic +=
+        terms.walls[w].push_back(
             model.elastic_energy(materials_.pair(p_.material[k], walls_[w].material), p_.radius[k],
-                                 1.0 / p_.inv_mass[k], overlap, wall_lists_[w].history[entry]);
+                                 1.0 / p_.inv_mass[k], overlap, wall_lists_[w].history[entry]));
       }
   });
+  return terms;
+}
+
+EnergyReport Engine::EnergyTerms::sum() const {
+  EnergyReport report;
+  for (std::size_t t = 0; t + 2 < particles.size(); t += 3) {
+    report.translational += particles[t];
+    report.rotational += particles[t + 1];
+    report.gravitational += particles[t + 2];
+  }
+  for (const std::vector<double>* springs : {&pairs, &large})
+    for (double e : *springs) report.elastic += e;
+  for (const std::vector<double>& wall : walls)
+    for (double e : wall) report.elastic += e;
+  return report;
+}
+
+EnergyReport Engine::energy() const {
+  if (!distributed()) return energy_terms(0, grain_count_, true).sum();
+  // Spread over ranks: every rank's terms go to rank 0, which lays each kind end to end in rank
+  // order (the global order) and adds them as one process does; a large particle's come last.
+  const Decomposition& d = decomposition_;
+  const EnergyTerms mine = energy_terms(d.owned_begin, d.owned_end, false);
+  std::string bytes;
+  ByteWriter w(bytes);
+  w.vector(mine.particles);
+  w.vector(mine.pairs);
+  for (const std::vector<double>& wall : mine.walls) w.vector(wall);
+  const std::vector<std::string> parts = d.comm->gather(bytes);
+  EnergyReport report;
+  if (d.comm->root()) {
+    EnergyTerms all;
+    all.walls.resize(walls_.size());
+    auto extend = [](std::vector<double>& to, const std::vector<double>& more) {
+      to.insert(to.end(), more.begin(), more.end());
+    };
+    for (const std::string& part : parts) {
+      ByteReader r(part, "the energy terms of a rank");
+      constexpr std::uint64_t kMost = std::uint64_t{1} << 34;
+      extend(all.particles, r.vector<double>(kMost));
+      extend(all.pairs, r.vector<double>(kMost));
+      for (std::vector<double>& wall : all.walls) extend(wall, r.vector<double>(kMost));
+    }
+    const EnergyTerms large = energy_terms(0, 0, true);
+    extend(all.particles, large.particles);
+    all.large = large.large;
+    report = all.sum();
+  }
+  std::string result(reinterpret_cast<const char*>(&report), sizeof report);
+  result = d.comm->broadcast(std::move(result));
+  std::memcpy(&report, result.data(), sizeof report);
   return report;
 }
 

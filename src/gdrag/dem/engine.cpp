@@ -137,16 +137,19 @@ void Engine::advance_to_forces(bool close_grains) {
   // The large particles move first: they do not depend on the grains' drift, and the bound
   // for the grains' lists needs their new positions.
   drift_large();
-  const bool drift_in_pass = drift_in_pair_pass_allowed_ && drift_fits_lists();
+  // Spread over ranks, the ghosts are updated between the drift and the forces.
+  const bool drift_in_pass = drift_in_pair_pass_allowed_ && !distributed() && drift_fits_lists();
   if (drift_in_pass)
     ++drifts_in_pair_pass_;
   else
     kick_and_drift(close_grains);
+  if (distributed()) reduce_drift_bounds();
   time_ += settings_.dt;
   ++steps_;
   if (!drift_in_pass && 2 * bounds_.grain_drift > settings_.skin) {
     rebuild();
   } else {
+    if (distributed()) update_ghosts();
     for (LargeList& list : large_lists_)
       if (list.stale(p_, large_skin_of(list.owner), bounds_.grain_drift)) {
         ++stats_.large_refreshes;
@@ -198,8 +201,10 @@ void Engine::balance_threads() {
 
 void Engine::rebuild() {
   ++stats_.rebuilds;
+  if (distributed()) migrate_grains();  // the grid shaped over all ranks' grains
   std::vector<std::uint32_t> order =
-      grid_.bin(p_.position, grain_count_, largest_grain_radius_, settings_.skin);
+      distributed() ? grid_.bin_shaped(p_.position, grain_count_)
+                    : grid_.bin(p_.position, grain_count_, largest_grain_radius_, settings_.skin);
   if (settings_.sort_particles) {
     p_.permute(order);
     activity_.permute(order);
@@ -227,6 +232,7 @@ void Engine::rebuild() {
                  order);
   }
   stats_.pairs = pairs_.size();
+  if (distributed()) find_owned_and_neighbors();
   blocks_.split(pairs_, grain_count_);
   lay_out_activity();
   balance_threads();

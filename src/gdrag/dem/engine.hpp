@@ -37,6 +37,7 @@
 #include "gdrag/dem/cell_grid.hpp"
 #include "gdrag/dem/contact.hpp"
 #include "gdrag/dem/contact_list.hpp"
+#include "gdrag/dem/decomposition.hpp"
 #include "gdrag/dem/force_blocks.hpp"
 #include "gdrag/dem/grain_activity.hpp"
 #include "gdrag/dem/grain_pairs.hpp"
@@ -109,6 +110,28 @@ class Engine {
   void set_grains_per_block(std::uint32_t grains) { blocks_.set_grains_per_block(grains); }
   std::uint32_t force_block_count() const { return blocks_.count(); }
 
+  // Spreads the grains over the ranks of `comm` (slabs of the cell grid, decomposition.hpp),
+  // with the bits of one process. Every rank calls it on the same engine: one just constructed
+  // (spread at its first step) or one loaded from a checkpoint, on any number of ranks (split
+  // as its last rebuild left it). Not yet for large particles or adaptive activity.
+  void distribute(const parallel::Communicator& comm);
+  bool distributed() const { return decomposition_.active(); }
+  // The grains this rank owns are [owned_begin(), owned_end()); the others here are ghosts
+  // (copies of a neighbor's). One process owns every grain.
+  std::uint32_t owned_begin() const { return distributed() ? decomposition_.owned_begin : 0; }
+  std::uint32_t owned_end() const {
+    return distributed() ? decomposition_.owned_end : grain_count_;
+  }
+  const Decomposition& decomposition() const { return decomposition_; }
+  // Whether this rank is the one that writes the run's files (rank 0; one process always).
+  bool writes_files() const { return !distributed() || decomposition_.comm->root(); }
+  // At rank 0: every grain of the run in the global order (one process's order), with the
+  // large particles after them; elsewhere empty. One process: its particles.
+  ParticleStore gather_particles() const;
+  // At rank 0: the one-process engine this spread one stands for (its save() gives the bytes
+  // one process would have saved); elsewhere nothing. Every rank calls it.
+  std::optional<Engine> assembled() const;
+
   double time() const { return time_; }
   std::uint64_t steps_done() const { return steps_; }
   const ParticleStore& particles() const { return p_; }
@@ -141,6 +164,8 @@ class Engine {
   std::size_t index_of(std::int64_t id) const;
   std::vector<ContactRecord> contacts() const;
   std::size_t contact_count() const;
+  // Spread over ranks, these three are collective: every rank calls them and gets the same
+  // value, the one process's bits for energy() (see diagnostics.cpp).
   EnergyReport energy() const;
   Vec3 momentum() const;
   const NeighborStats& neighbor_stats() const { return stats_; }
@@ -175,6 +200,16 @@ class Engine {
   Engine() = default;
   void initialize();
   void rebuild();
+  // Spread over ranks (decomposition.cpp): the first half of a rebuild (the grid over all
+  // grains, the grains and their contact history to the ranks that own or hold them), the
+  // owned range and the ghost exchange after the sort, and each step's ghost update.
+  void migrate_grains();
+  void find_owned_and_neighbors();
+  // distribute() of an engine that has its lists: each rank keeps its slab's piece of them.
+  void keep_own_slab();
+  void update_ghosts();
+  // The drift bounds as maxima over all ranks.
+  void reduce_drift_bounds();
   // One step up to the forces at its end; the closing half kick is done for the large particles
   // only. close_grains: first give the grains the previous step's closing half kick.
   void advance_to_forces(bool close_grains);
@@ -199,6 +234,14 @@ class Engine {
   void freeze(std::uint32_t k);
   void wake(std::uint32_t k);
   std::optional<MaterialId> shared_grain_material() const;
+  // energy()'s terms, each kind in the order one process adds it (diagnostics.cpp).
+  struct EnergyTerms {
+    std::vector<double> particles;  // translational, rotational, gravitational of each
+    std::vector<double> pairs, large;
+    std::vector<std::vector<double>> walls;
+    EnergyReport sum() const;
+  };
+  EnergyTerms energy_terms(std::uint32_t begin, std::uint32_t end, bool large) const;
   // Runs body(thread, block) on each thread's force blocks, threads in parallel.
   template <class Body>
   void for_grain_blocks(Body&& body);
@@ -302,6 +345,7 @@ class Engine {
   // Contacts of large particles with walls and with each other, keyed by (id, id or −1 − wall).
   std::map<std::pair<std::int64_t, std::int64_t>, ContactHistory> large_extra_history_;
   NeighborStats stats_;
+  Decomposition decomposition_;
 };
 
 template <class AfterStep>

@@ -47,7 +47,10 @@ void Engine::kick_and_drift(bool close_grains) {
   for_grain_blocks([&](int thread, std::uint32_t b) {
     // A dormant block holds frozen grains that no pair has touched: nothing of theirs changes.
     if (layout_.is_dormant(b)) return;
-    drift_grains(blocks_.begin(b), blocks_.end(b), close_grains, farthest[thread], fastest[thread]);
+    // Ghosts (spread over ranks) move with their owners' updates, not here.
+    const std::uint32_t begin = std::max(blocks_.begin(b), owned_begin());
+    const std::uint32_t end = std::min(blocks_.end(b), owned_end());
+    if (begin < end) drift_grains(begin, end, close_grains, farthest[thread], fastest[thread]);
   });
   bounds_.record_drift(farthest, fastest);
 }
@@ -95,7 +98,8 @@ void Engine::reset_large_forces() {
 
 void Engine::kick_grains() {
   for_grain_blocks([&](int, std::uint32_t b) {
-    for (std::uint32_t k = blocks_.begin(b); k < blocks_.end(b); ++k) close_grain(k);
+    const std::uint32_t end = std::min(blocks_.end(b), owned_end());
+    for (std::uint32_t k = std::max(blocks_.begin(b), owned_begin()); k < end; ++k) close_grain(k);
   });
 }
 

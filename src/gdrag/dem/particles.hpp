@@ -31,6 +31,10 @@ struct ParticleStore {
   bool is_fixed(std::size_t k) const { return inv_mass[k] == 0.0; }
   // Reorders every array: new index k holds what was at old index order[k].
   void permute(const std::vector<std::uint32_t>& order);
+  // The particles order[0], order[1], … alone, in that order.
+  ParticleStore subset(const std::vector<std::uint32_t>& order) const;
+  // Appends every particle of `other`, as it is.
+  void append(const ParticleStore& other);
 };
 
 }  // namespace gdrag::dem

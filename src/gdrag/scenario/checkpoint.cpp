@@ -22,6 +22,12 @@ constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'C', 'K', 'P', 'T'};
 
 void write_checkpoint(const std::filesystem::path& file, const io::Json& state,
                       const dem::Engine& engine) {
+  // Spread over ranks, rank 0 writes what one process would: one file, whatever the ranks.
+  if (engine.distributed()) {
+    const std::optional<dem::Engine> whole = engine.assembled();
+    if (whole) write_checkpoint(file, state, *whole);
+    return;
+  }
   // One buffer for the whole file: the engine appends its state behind its length, which is
   // filled in after (a copy of a large bed's state would double the peak memory).
   std::string out(kMagic, sizeof kMagic);
@@ -113,6 +119,7 @@ void RotatingCheckpoint::write(const io::Json& state, const dem::Engine& engine)
   std::filesystem::path next = newest();
   next += ".next";
   write_checkpoint(next, state, engine);
+  if (!engine.writes_files()) return;
   std::error_code error;
   if (std::filesystem::exists(newest())) std::filesystem::rename(newest(), previous(), error);
   if (!error) std::filesystem::rename(next, newest(), error);

@@ -3,8 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <numeric>
 #include <optional>
 
@@ -12,14 +14,19 @@
 #include "gdrag/core/interrupt.hpp"
 #include "gdrag/core/version.hpp"
 #include "gdrag/io/atomic_file.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/checkpoint.hpp"
 
 namespace gdrag::scenario {
 namespace {
 
-// One frame of particles.csv, in id order.
-void write_frame(std::ostream& out, const dem::Engine& engine) {
-  const dem::ParticleStore& p = engine.particles();
+// One frame of particles.csv, in id order (spread over ranks: gathered, written by rank 0 into
+// `out`, which the others do not have).
+void write_frame(std::ostream* out, const dem::Engine& engine) {
+  std::optional<dem::ParticleStore> gathered;
+  if (engine.distributed()) gathered = engine.gather_particles();
+  if (!out) return;
+  const dem::ParticleStore& p = gathered ? *gathered : engine.particles();
   std::vector<std::size_t> by_id(p.size());
   std::iota(by_id.begin(), by_id.end(), 0);
   std::sort(by_id.begin(), by_id.end(),
@@ -33,7 +40,14 @@ void write_frame(std::ostream& out, const dem::Engine& engine) {
                    engine.steps_done(), engine.time(), p.id[k], x.x(), x.y(), x.z(), v.x(), v.y(),
                    v.z(), w.x(), w.y(), w.z(), p.radius[k]);
   }
-  out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  out->write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+}
+
+// The particles of the whole run (every rank's grains, and the large particles once).
+std::uint64_t particle_count(const dem::Engine& engine) {
+  if (!engine.distributed()) return engine.particles().size();
+  const std::uint64_t owned = engine.owned_end() - engine.owned_begin();
+  return engine.decomposition().comm->sum(owned) + engine.particles().size() - engine.grain_count();
 }
 
 }  // namespace
@@ -50,11 +64,15 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
   engine.run(warmup);
   const dem::NeighborStats before = engine.neighbor_stats();
   const std::uint64_t drifts_before = engine.drifts_in_pair_pass();
+  const parallel::Communicator& world = parallel::Communicator::world();
+  world.barrier();  // spread over ranks, all start the clock together
   const auto start = std::chrono::steady_clock::now();
   engine.run(steps);
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.particles = engine.particles().size();
+  if (engine.distributed()) result.wall_time = world.max(result.wall_time);
+  result.ranks = world.size();
+  result.particles = particle_count(engine);
   result.steps = steps;
   result.particle_steps_per_second =
       static_cast<double>(steps * result.particles) / result.wall_time;
@@ -70,13 +88,17 @@ BenchResult bench_simulation(const SimulationSpec& spec, std::uint64_t steps, st
                              int threads) {
   use_threads(threads);
   dem::Engine engine = make_engine(spec);
+  const parallel::Communicator& world = parallel::Communicator::world();
+  if (world.distributed()) engine.distribute(world);
   return bench_engine(engine, steps, warmup);
 }
 
 RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   const int threads = use_threads(options.threads);
-  io::ensure_directory(options.out_dir);
+  const parallel::Communicator& world = parallel::Communicator::world();
+  if (world.root()) io::ensure_directory(options.out_dir);
+  world.barrier();
   const RotatingCheckpoint checkpoints(options.out_dir, "run");
   const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration / spec.engine.dt));
   const std::uint64_t every = spec.output.particles_every;
@@ -107,11 +129,15 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
   }
   dem::Engine engine = resumed ? std::move(resumed->engine) : make_engine(spec);
   resumed.reset();
+  if (world.distributed()) engine.distribute(world);
 
-  io::ResumableOutputFile particles(options.out_dir / "particles.csv", particles_bytes);
+  // Spread over ranks, rank 0 writes the files.
+  std::optional<io::ResumableOutputFile> particles;
+  if (world.root()) particles.emplace(options.out_dir / "particles.csv", particles_bytes);
+  std::ostream* frames = particles ? &particles->stream() : nullptr;
   if (!particles_bytes) {
-    particles.stream() << kParticleColumns << '\n';
-    write_frame(particles.stream(), engine);
+    if (frames) *frames << kParticleColumns << '\n';
+    write_frame(frames, engine);
   }
   const auto start = Clock::now();
   auto wall_now = [&] {
@@ -121,7 +147,7 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
   auto last_checkpoint = Clock::now();
   // The frames so far reach the disk before the checkpoint that counts them.
   auto write_run_checkpoint = [&] {
-    const std::uintmax_t bytes = particles.sync();
+    const std::uintmax_t bytes = particles ? particles->sync() : 0;
     checkpoints.write({{"format", "gdrag run"},
                        {"config", spec.config_values},
                        {"steps", s},
@@ -134,45 +160,60 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
     // A run ends at each frame (the engine merges its steps' kicks within a run), at a due
     // checkpoint and at a signal; where a run ends changes no result.
     const std::uint64_t chunk = every > 0 ? std::min(every - s % every, steps - s) : steps - s;
-    bool checkpoint_due = false;
+    bool checkpoint_due = false, interrupted = false;
     std::uint64_t n = 0;
     s += engine.run_watching(chunk, [&] {
-      if (periodic && (++n & 63) == 0 &&
+      const bool look = (++n & 63) == 0;
+      if (periodic && look &&
           std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
               spec.output.checkpoint_interval)
         checkpoint_due = true;
-      return checkpoint_due || interrupt_requested();
+      interrupted = interrupt_requested();
+      // Spread over ranks, every rank stops at the same step: they agree every 64 steps.
+      if (world.distributed()) {
+        if (!look) return false;
+        std::array<double, 2> asked{checkpoint_due ? 1.0 : 0.0, interrupted ? 1.0 : 0.0};
+        world.max(asked);
+        checkpoint_due = asked[0] > 0;
+        interrupted = asked[1] > 0;
+      }
+      return checkpoint_due || interrupted;
     });
-    if ((every > 0 && s % every == 0) || s == steps) write_frame(particles.stream(), engine);
+    if ((every > 0 && s % every == 0) || s == steps) write_frame(frames, engine);
     if (s == steps) break;  // complete: a late signal changes nothing
-    if (checkpoint_due || interrupt_requested()) write_run_checkpoint();
-    throw_if_interrupted();
+    if (checkpoint_due || interrupted) write_run_checkpoint();
+    if (interrupted) throw Interrupted(interrupt_signal() != 0 ? interrupt_signal() : SIGTERM);
   }
   const double wall = wall_now();
-  particles.commit();
+  if (particles) particles->commit();
 
   RunResult result;
   result.steps = steps;
   result.simulated_time = engine.time();
   result.wall_time = wall;
+  const std::uint64_t particle_total = particle_count(engine);
   result.particle_steps_per_second =
-      wall > 0 ? static_cast<double>(steps * engine.particles().size()) / wall : 0.0;
+      wall > 0 ? static_cast<double>(steps * particle_total) / wall : 0.0;
   const dem::EnergyReport energy = engine.energy();
+  const std::size_t contacts = engine.contact_count();
   result.summary = io::Json{{"version", kVersion},
                             {"config_hash", spec.config_hash},
                             {"seed", spec.seed},
                             {"threads", threads},
+                            {"ranks", world.size()},
                             {"steps", steps},
                             {"wall_time", wall},
                             {"dt", spec.engine.dt},
                             {"simulated_time", engine.time()},
-                            {"particles", engine.particles().size()},
+                            {"particles", particle_total},
                             {"particle_steps_per_second", result.particle_steps_per_second},
                             {"neighbor_rebuilds", engine.neighbor_stats().rebuilds},
-                            {"contacts_at_end", engine.contact_count()},
+                            {"contacts_at_end", contacts},
                             {"kinetic_energy_at_end", energy.translational + energy.rotational}};
-  io::write_json(options.out_dir / "summary.json", result.summary);
-  checkpoints.remove();  // the run is complete: its checkpoints have served
+  if (world.root()) {
+    io::write_json(options.out_dir / "summary.json", result.summary);
+    checkpoints.remove();  // the run is complete: its checkpoints have served
+  }
   return result;
 }
 

@@ -35,8 +35,9 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options);
 struct BenchResult {
   std::size_t particles = 0;
   std::uint64_t steps = 0;
-  int threads = 0;
-  double wall_time = 0.0;
+  int threads = 0;  // per rank
+  int ranks = 1;
+  double wall_time = 0.0;  // spread over ranks: the slowest rank's
   double particle_steps_per_second = 0.0;
   dem::NeighborStats neighbors;
   std::uint64_t drifts_in_pair_pass = 0;  // timed steps that drifted the grains in the pair pass

@@ -1,0 +1,593 @@
+// The engine spread over ranks (see decomposition.hpp): the slabs, the migration of grains with
+// their contact history at each rebuild, each step's ghost update and the gathering of the
+// grains in the global order.
+#include "gdrag/dem/decomposition.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "gdrag/core/bytes.hpp"
+#include "gdrag/core/error.hpp"
+#include "gdrag/dem/engine.hpp"
+
+namespace gdrag::dem {
+
+int Decomposition::owner_of(std::int64_t plane) const {
+  const auto after = std::upper_bound(first_plane.begin(), first_plane.end(), plane);
+  return static_cast<int>(after - first_plane.begin()) - 1;
+}
+
+std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& grains_per_plane,
+                                     int ranks) {
+  const auto planes = static_cast<std::int64_t>(grains_per_plane.size());
+  const auto total = static_cast<std::int64_t>(
+      std::accumulate(grains_per_plane.begin(), grains_per_plane.end(), std::uint64_t{0}));
+  std::vector<std::int64_t> first(ranks + 1, planes);
+  first[0] = 0;
+  std::int64_t plane = 0;
+  std::int64_t before = 0;  // grains in the planes before `plane`
+  for (int r = 1; r < ranks; ++r) {
+    // Cut where the grains before come nearest r/ranks of all (in units of 1/ranks: exact).
+    const std::int64_t target = total * r;
+    auto distance = [&](std::int64_t grains) { return std::abs(grains * ranks - target); };
+    while (plane < planes &&
+           distance(before + static_cast<std::int64_t>(grains_per_plane[plane])) < distance(before))
+      before += static_cast<std::int64_t>(grains_per_plane[plane++]);
+    first[r] = plane;
+  }
+  return first;
+}
+
+namespace {
+
+constexpr const char* kSubject = "a message between ranks";
+
+// A contact of a grain's pair row, by its partner's id.
+struct PairRecord {
+  std::int64_t partner;
+  Vec3 shear, rolling, force;
+  double overlap;
+};
+struct WallRecord {
+  std::uint32_t wall;
+  ContactHistory history;
+};
+
+// The first grain in [begin, end) whose plane is `plane` or later (the grains are in plane
+// order).
+std::uint32_t first_in_plane(const CellGrid& grid, const std::vector<Vec3>& position,
+                             std::uint32_t begin, std::uint32_t end, std::int64_t plane) {
+  std::uint32_t k = begin;
+  while (k < end && grid.plane_of(position[k]) < plane) ++k;
+  return k;
+}
+
+// A grain's whole state, as it travels between ranks.
+void write_grain(ByteWriter& w, const ParticleStore& p, std::uint32_t k) {
+  w.value(p.position[k]);
+  w.value(p.velocity[k]);
+  w.value(p.angular_velocity[k]);
+  w.value(p.force[k]);
+  w.value(p.torque[k]);
+  w.value(p.radius[k]);
+  w.value(p.mass[k]);
+  w.value(p.inv_mass[k]);
+  w.value(p.inv_inertia[k]);
+  w.value(p.material[k]);
+  w.value(p.id[k]);
+  w.value(p.orientation[k]);
+}
+
+void read_grain(ByteReader& r, ParticleStore& p) {
+  p.position.push_back(r.value<Vec3>());
+  p.velocity.push_back(r.value<Vec3>());
+  p.angular_velocity.push_back(r.value<Vec3>());
+  p.force.push_back(r.value<Vec3>());
+  p.torque.push_back(r.value<Vec3>());
+  p.radius.push_back(r.value<double>());
+  p.mass.push_back(r.value<double>());
+  p.inv_mass.push_back(r.value<double>());
+  p.inv_inertia.push_back(r.value<double>());
+  p.material.push_back(r.value<MaterialId>());
+  p.id.push_back(r.value<std::int64_t>());
+  p.orientation.push_back(r.value<Quat>());
+}
+
+}  // namespace
+
+void Engine::distribute(const parallel::Communicator& comm) {
+  if (distributed()) fail("the engine is spread over ranks already");
+  if (grain_count_ != p_.size())
+    fail("large particles (a projectile) over several ranks: not yet; run on one rank");
+  if (settings_.activity.adaptive())
+    fail("adaptive activity over several ranks: not yet; run on one rank or with activity exact");
+  if (!settings_.sort_particles)
+    fail("grains spread over ranks are kept in cell order: [neighbors] sort must stay true");
+  if (!comm.distributed()) return;  // one rank is one process: nothing to spread
+  decomposition_ = Decomposition{};
+  decomposition_.comm = &comm;
+  decomposition_.first_plane.assign(comm.size() + 1, 0);
+  if (initialized_ && grid_.built()) {
+    keep_own_slab();
+    return;
+  }
+  // Not stepped yet: rank 0 starts with every grain, and the first step's rebuild sends each
+  // to the rank that owns it.
+  if (!comm.root()) {
+    p_ = ParticleStore{};
+    grain_count_ = 0;
+    activity_.reset(0);
+    bounds_.position_at_build.clear();
+    pairs_ = GrainPairList{};
+    pairs_.row_start.assign(1, 0);
+    spare_pairs_ = GrainPairList{};
+    for (ContactList& list : wall_lists_) list = ContactList{};
+  }
+  decomposition_.owned_begin = 0;
+  decomposition_.owned_end = grain_count_;
+}
+
+// The slabs from the grid of the last rebuild (its planes' grains), and of every list the part
+// that this rank's slab and the planes beside it hold: exactly what a rebuild spread this way
+// would have made, so the next steps go on as one process would.
+void Engine::keep_own_slab() {
+  Decomposition& d = decomposition_;
+  const int rank = d.comm->rank();
+  const std::int64_t planes = grid_.planes();
+  const std::int64_t layer = grid_.count(0) * grid_.count(1);
+  auto plane_start = [&](std::int64_t z) {
+    return z >= planes ? grain_count_ : grid_.start(z * layer);
+  };
+  std::vector<std::uint64_t> per_plane(planes);
+  for (std::int64_t z = 0; z < planes; ++z) per_plane[z] = plane_start(z + 1) - plane_start(z);
+  d.first_plane = cut_planes(per_plane, d.comm->size());
+  const std::int64_t lo = d.first_of(rank), hi = d.end_of(rank);
+  const std::int64_t first = lo < hi ? std::max<std::int64_t>(lo - 1, 0) : lo;
+  const std::int64_t end = lo < hi ? std::min(hi + 1, planes) : lo;
+  const std::uint32_t g0 = plane_start(first), g1 = lo < hi ? plane_start(end) : g0;
+
+  std::vector<std::uint32_t> kept(g1 - g0);
+  std::iota(kept.begin(), kept.end(), g0);
+  p_ = p_.subset(kept);
+  std::vector<GrainActivity::Flag> awake(activity_.awake.begin() + g0,
+                                         activity_.awake.begin() + g1);
+  activity_.reset(g1 - g0);
+  activity_.awake = std::move(awake);
+  bounds_.position_at_build.assign(bounds_.position_at_build.begin() + g0,
+                                   bounds_.position_at_build.begin() + g1);
+  GrainPairList own;
+  own.row_start.push_back(0);
+  const bool rolling = pairs_.keeps_rolling();
+  for (std::uint32_t i = g0; i < g1; ++i) {
+    for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
+      if (pairs_.partner[q] >= g1) continue;  // beyond the planes held here (a ghost's row)
+      own.partner.push_back(pairs_.partner[q] - g0);
+      own.shear.push_back(pairs_.shear[q]);
+      if (rolling) own.rolling.push_back(pairs_.rolling[q]);
+      own.force.push_back(pairs_.force[q]);
+      own.overlap.push_back(pairs_.overlap[q]);
+    }
+    own.row_start.push_back(static_cast<std::uint32_t>(own.partner.size()));
+  }
+  own.owner.resize(own.partner.size());
+  own.set_owners(0, g1 - g0);
+  pairs_ = std::move(own);
+  spare_pairs_ = GrainPairList{};
+  for (ContactList& list : wall_lists_) {
+    ContactList own_list;
+    for (std::size_t entry = 0; entry < list.size(); ++entry)
+      if (list.grain[entry] >= g0 && list.grain[entry] < g1) {
+        own_list.grain.push_back(list.grain[entry] - g0);
+        own_list.history.push_back(list.history[entry]);
+        own_list.force.push_back(list.force[entry]);
+        own_list.overlap.push_back(list.overlap[entry]);
+      }
+    list = std::move(own_list);
+  }
+  grid_ = grid_.planes_between(first, end);
+  grain_count_ = g1 - g0;
+  find_owned_and_neighbors();
+  blocks_.split(pairs_, grain_count_);
+  lay_out_activity();
+  balance_threads();
+}
+
+void Engine::migrate_grains() {
+  Decomposition& d = decomposition_;
+  const parallel::Communicator& comm = *d.comm;
+  const int ranks = comm.size();
+
+  // The grid over all grains: the box and the count one process would bin.
+  std::array<double, 3> lo, hi;
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p_.position[k][a]);
+      hi[a] = std::max(hi[a], p_.position[k][a]);
+    }
+  comm.min(lo);
+  comm.max(hi);
+  const std::uint64_t total = comm.sum(std::uint64_t{d.owned_end - d.owned_begin});
+  grid_.shape(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2]), total, largest_grain_radius_,
+              settings_.skin);
+
+  // The slabs, from the grains in each plane.
+  const std::int64_t planes = grid_.planes();
+  std::vector<std::int64_t> plane(grain_count_);
+  std::vector<std::uint64_t> per_plane(planes, 0);
+  for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
+    plane[k] = grid_.plane_of(p_.position[k]);
+    ++per_plane[plane[k]];
+  }
+  comm.sum(per_plane);
+  d.first_plane = cut_planes(per_plane, ranks);
+
+  // Each owned grain goes to the rank that owns its plane and, as a ghost, to the ranks whose
+  // slabs its plane borders, with the contacts of its pair row and its walls.
+  const bool rolling = pairs_.keeps_rolling();
+  std::vector<std::string> outgoing(ranks);
+  std::vector<PairRecord> pair_records;
+  std::vector<WallRecord> wall_records;
+  auto pack = [&](std::string& bytes, std::uint32_t k) {
+    ByteWriter w(bytes);
+    w.value<std::uint64_t>(d.global_offset + (k - d.owned_begin));
+    write_grain(w, p_, k);
+    w.value(activity_.awake[k]);
+    w.vector(pair_records);
+    w.vector(wall_records);
+  };
+  for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
+    pair_records.clear();
+    for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q)
+      if (pairs_.overlap[q] != 0)
+        pair_records.push_back({p_.id[pairs_.partner[q]], pairs_.shear[q],
+                                rolling ? pairs_.rolling[q] : Vec3::Zero(), pairs_.force[q],
+                                pairs_.overlap[q]});
+    wall_records.clear();
+    for (std::size_t w = 0; w < wall_lists_.size(); ++w) {
+      const ContactList& list = wall_lists_[w];
+      const auto at = std::lower_bound(list.grain.begin(), list.grain.end(), k);
+      if (at != list.grain.end() && *at == k)
+        wall_records.push_back(
+            {static_cast<std::uint32_t>(w), list.history[at - list.grain.begin()]});
+    }
+    const int owner = d.owner_of(plane[k]);
+    pack(outgoing[owner], k);
+    if (plane[k] > 0 && d.owner_of(plane[k] - 1) != owner)
+      pack(outgoing[d.owner_of(plane[k] - 1)], k);
+    if (plane[k] + 1 < planes && d.owner_of(plane[k] + 1) != owner)
+      pack(outgoing[d.owner_of(plane[k] + 1)], k);
+  }
+  for (int r = 0; r < ranks; ++r)
+    if (r != comm.rank() && !outgoing[r].empty()) {
+      d.bytes_sent += outgoing[r].size();
+      ++d.messages_sent;
+    }
+  const std::vector<std::string> incoming = comm.exchange(outgoing);
+  outgoing.clear();
+
+  // The grains here, in the order they had (the global order), as one process holds them.
+  ParticleStore arrived;
+  std::vector<std::uint64_t> global;
+  std::vector<GrainActivity::Flag> awake;
+  std::vector<std::uint32_t> pair_holder, wall_holder;  // arrival index of each record's grain
+  std::vector<PairRecord> pairs_in;
+  std::vector<WallRecord> walls_in;
+  for (const std::string& message : incoming) {
+    ByteReader r(message, kSubject);
+    while (!r.at_end()) {
+      const auto index = static_cast<std::uint32_t>(global.size());
+      global.push_back(r.value<std::uint64_t>());
+      read_grain(r, arrived);
+      awake.push_back(r.value<GrainActivity::Flag>());
+      for (const PairRecord& record : r.vector<PairRecord>(1 << 20)) {
+        pairs_in.push_back(record);
+        pair_holder.push_back(index);
+      }
+      for (const WallRecord& record : r.vector<WallRecord>(1 << 20)) {
+        walls_in.push_back(record);
+        wall_holder.push_back(index);
+      }
+    }
+  }
+  const auto n = static_cast<std::uint32_t>(global.size());
+  std::vector<std::uint32_t> by_global(n);
+  std::iota(by_global.begin(), by_global.end(), 0u);
+  std::sort(by_global.begin(), by_global.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return global[a] < global[b]; });
+  arrived.permute(by_global);
+  std::vector<std::uint32_t> index_of_arrival(n);
+  for (std::uint32_t k = 0; k < n; ++k) index_of_arrival[by_global[k]] = k;
+  p_ = std::move(arrived);
+  grain_count_ = n;
+  activity_.reset(n);
+  for (std::uint32_t k = 0; k < n; ++k) activity_.awake[k] = awake[by_global[k]];
+
+  // The contact history as the old lists the rebuild carries it from (indices: the order now).
+  std::unordered_map<std::int64_t, std::uint32_t> index_of_id;
+  index_of_id.reserve(n);
+  for (std::uint32_t k = 0; k < n; ++k) index_of_id.emplace(p_.id[k], k);
+  GrainPairList old;
+  for (std::size_t q = 0; q < pairs_in.size(); ++q) {
+    const auto partner = index_of_id.find(pairs_in[q].partner);
+    if (partner == index_of_id.end()) continue;  // not held here: no pair here can need it
+    old.owner.push_back(index_of_arrival[pair_holder[q]]);
+    old.partner.push_back(partner->second);
+    old.shear.push_back(pairs_in[q].shear);
+    if (rolling) old.rolling.push_back(pairs_in[q].rolling);
+    old.force.push_back(pairs_in[q].force);
+    old.overlap.push_back(pairs_in[q].overlap);
+  }
+  pairs_ = std::move(old);  // the rebuild's old list (it swaps it out before building)
+  for (std::size_t w = 0; w < wall_lists_.size(); ++w) {
+    std::vector<std::pair<std::uint32_t, ContactHistory>> entries;
+    for (std::size_t q = 0; q < walls_in.size(); ++q)
+      if (walls_in[q].wall == w)
+        entries.emplace_back(index_of_arrival[wall_holder[q]], walls_in[q].history);
+    std::sort(entries.begin(), entries.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    ContactList& list = wall_lists_[w];
+    list = ContactList{};
+    for (const auto& [grain, history] : entries) {
+      list.grain.push_back(grain);
+      list.history.push_back(history);
+      list.force.push_back(Vec3::Zero());
+      list.overlap.push_back(0.0);
+    }
+  }
+
+  // The grid holds this rank's slab and the plane on either side.
+  const std::int64_t first = d.first_of(comm.rank()), end = d.end_of(comm.rank());
+  if (first < end)
+    grid_.keep_planes(std::max<std::int64_t>(first - 1, 0), std::min(end + 1, planes));
+  else
+    grid_.keep_planes(first, first);  // an empty slab holds nothing
+}
+
+void Engine::find_owned_and_neighbors() {
+  Decomposition& d = decomposition_;
+  const parallel::Communicator& comm = *d.comm;
+  const std::int64_t first = d.first_of(comm.rank()), end = d.end_of(comm.rank());
+  // The planes the grains were binned in: at their positions of the last rebuild.
+  const std::vector<Vec3>& x = bounds_.position_at_build;
+  d.owned_begin = first_in_plane(grid_, x, 0, grain_count_, first);
+  d.owned_end = first_in_plane(grid_, x, d.owned_begin, grain_count_, end);
+  d.global_offset = comm.exclusive_sum(d.owned_end - d.owned_begin);
+  d.global_index.assign(grain_count_, 0);
+  for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k)
+    d.global_index[k] = d.global_offset + (k - d.owned_begin);
+  d.neighbors.clear();
+  if (first < end && first > 0) {
+    Decomposition::Neighbor below;
+    below.rank = d.owner_of(first - 1);
+    below.send_begin = d.owned_begin;
+    below.send_end = first_in_plane(grid_, x, d.owned_begin, d.owned_end, first + 1);
+    below.receive_begin = 0;
+    below.receive_end = d.owned_begin;
+    d.neighbors.push_back(below);
+  }
+  if (first < end && end < grid_.planes()) {
+    Decomposition::Neighbor above;
+    above.rank = d.owner_of(end);
+    above.send_begin = first_in_plane(grid_, x, d.owned_begin, d.owned_end, end - 1);
+    above.send_end = d.owned_end;
+    above.receive_begin = d.owned_end;
+    above.receive_end = grain_count_;
+    d.neighbors.push_back(above);
+  }
+  // Each neighbor's ghosts here in its order (by cell, then the order before), with their
+  // global indices: the ids check the order once per rebuild.
+  std::vector<int> peers;
+  std::vector<std::vector<double>> sent, received;
+  for (const Decomposition::Neighbor& nb : d.neighbors) {
+    peers.push_back(nb.rank);
+    std::vector<double>& out = sent.emplace_back(2 * (nb.send_end - nb.send_begin));
+    for (std::uint32_t k = nb.send_begin; k < nb.send_end; ++k) {
+      std::memcpy(&out[2 * (k - nb.send_begin)], &p_.id[k], sizeof(double));
+      std::memcpy(&out[2 * (k - nb.send_begin) + 1], &d.global_index[k], sizeof(double));
+    }
+    received.emplace_back(2 * (nb.receive_end - nb.receive_begin));
+  }
+  std::vector<std::span<const double>> send_views(sent.begin(), sent.end());
+  std::vector<std::span<double>> receive_views(received.begin(), received.end());
+  comm.swap_with(peers, send_views, receive_views);
+  for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
+    const Decomposition::Neighbor& nb = d.neighbors[i];
+    for (std::uint32_t k = nb.receive_begin; k < nb.receive_end; ++k) {
+      std::int64_t id;
+      std::memcpy(&id, &received[i][2 * (k - nb.receive_begin)], sizeof id);
+      if (id != p_.id[k])
+        throw std::logic_error("the ghosts of rank " + std::to_string(nb.rank) +
+                               " are not in its order");
+      std::memcpy(&d.global_index[k], &received[i][2 * (k - nb.receive_begin) + 1],
+                  sizeof(std::uint64_t));
+    }
+  }
+}
+
+// Positions, velocities and spins of the owned grains beside each neighbor, into its ghosts:
+// nine doubles a grain.
+void Engine::update_ghosts() {
+  Decomposition& d = decomposition_;
+  constexpr std::size_t kDoubles = 9;
+  std::vector<int> peers;
+  thread_local std::vector<std::vector<double>> sent, received;
+  sent.resize(d.neighbors.size());
+  received.resize(d.neighbors.size());
+  for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
+    const Decomposition::Neighbor& nb = d.neighbors[i];
+    peers.push_back(nb.rank);
+    sent[i].resize(kDoubles * (nb.send_end - nb.send_begin));
+    double* out = sent[i].data();
+    for (std::uint32_t k = nb.send_begin; k < nb.send_end; ++k)
+      for (const Vec3* v : {&p_.position[k], &p_.velocity[k], &p_.angular_velocity[k]}) {
+        *out++ = v->x();
+        *out++ = v->y();
+        *out++ = v->z();
+      }
+    received[i].resize(kDoubles * (nb.receive_end - nb.receive_begin));
+    d.bytes_sent += sent[i].size() * sizeof(double);
+    ++d.messages_sent;
+  }
+  std::vector<std::span<const double>> send_views(sent.begin(), sent.end());
+  std::vector<std::span<double>> receive_views(received.begin(), received.end());
+  d.comm->swap_with(peers, send_views, receive_views);
+  for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
+    const Decomposition::Neighbor& nb = d.neighbors[i];
+    const double* in = received[i].data();
+    for (std::uint32_t k = nb.receive_begin; k < nb.receive_end; ++k) {
+      for (Vec3* v : {&p_.position[k], &p_.velocity[k], &p_.angular_velocity[k]}) {
+        *v = Vec3(in[0], in[1], in[2]);
+        in += 3;
+      }
+      activity_.touched[k] = 0;  // a ghost is never closed here
+    }
+  }
+}
+
+void Engine::reduce_drift_bounds() {
+  std::array<double, 3> bounds{bounds_.grain_drift, bounds_.drift, bounds_.speed};
+  decomposition_.comm->max(bounds);
+  bounds_.grain_drift = bounds[0];
+  bounds_.drift = bounds[1];
+  bounds_.speed = bounds[2];
+}
+
+ParticleStore Engine::gather_particles() const {
+  if (!distributed()) return p_;
+  std::string mine;
+  ByteWriter w(mine);
+  for (std::uint32_t k = decomposition_.owned_begin; k < decomposition_.owned_end; ++k)
+    write_grain(w, p_, k);
+  const std::vector<std::string> parts = decomposition_.comm->gather(mine);
+  ParticleStore all;
+  if (!decomposition_.comm->root()) return all;
+  for (const std::string& part : parts) {
+    ByteReader r(part, kSubject);
+    while (!r.at_end()) read_grain(r, all);
+  }
+  std::vector<std::uint32_t> large(p_.size() - grain_count_);
+  std::iota(large.begin(), large.end(), grain_count_);
+  all.append(p_.subset(large));
+  return all;
+}
+
+std::optional<Engine> Engine::assembled() const {
+  if (!distributed()) throw std::logic_error("assembled() of an engine on one process");
+  const Decomposition& d = decomposition_;
+  const bool rolling = settings_.rolling == RollingModel::epsd;
+  std::string mine;
+  ByteWriter w(mine);
+  w.value<std::uint64_t>(d.owned_end - d.owned_begin);
+  for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
+    write_grain(w, p_, k);
+    w.value(bounds_.position_at_build[k]);
+    w.value(activity_.awake[k]);
+    w.value<std::uint32_t>(pairs_.row_start[k + 1] - pairs_.row_start[k]);
+    for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q) {
+      w.value(d.global_index[pairs_.partner[q]]);
+      w.value(pairs_.shear[q]);
+      if (rolling) w.value(pairs_.rolling[q]);
+      w.value(pairs_.force[q]);
+      w.value(pairs_.overlap[q]);
+    }
+  }
+  const int rank = d.comm->rank();
+  w.vector(d.first_of(rank) < d.end_of(rank)
+               ? grid_.grains_per_cell(d.first_of(rank), d.end_of(rank))
+               : std::vector<std::uint32_t>{});
+  for (const ContactList& list : wall_lists_) {
+    std::uint64_t entries = 0;
+    for (std::uint32_t g : list.grain) entries += g >= d.owned_begin && g < d.owned_end;
+    w.value(entries);
+    for (std::size_t entry = 0; entry < list.size(); ++entry) {
+      const std::uint32_t g = list.grain[entry];
+      if (g < d.owned_begin || g >= d.owned_end) continue;
+      w.value(d.global_index[g]);
+      w.value(list.history[entry]);
+      w.value(list.force[entry]);
+      w.value(list.overlap[entry]);
+    }
+  }
+  const std::vector<std::string> parts = d.comm->gather(mine);
+  if (!d.comm->root()) return std::nullopt;
+
+  Engine whole;
+  whole.settings_ = settings_;
+  whole.walls_ = walls_;
+  whole.materials_ = materials_;
+  whole.time_ = time_;
+  whole.steps_ = steps_;
+  whole.initialized_ = initialized_;
+  whole.smallest_radius_ = smallest_radius_;
+  whole.largest_grain_radius_ = largest_grain_radius_;
+  whole.grain_material_ = grain_material_;
+  whole.drift_in_pair_pass_allowed_ = drift_in_pair_pass_allowed_;
+  whole.bounds_ = DriftBounds{};
+  whole.bounds_.grain_drift = bounds_.grain_drift;
+  whole.bounds_.drift = bounds_.drift;
+  whole.bounds_.speed = bounds_.speed;
+  whole.classified_at_ = classified_at_;
+  whole.classified_ = classified_;
+  whole.classifications_ = classifications_;
+  whole.wake_rounds_ = wake_rounds_;
+  whole.large_extra_history_ = large_extra_history_;
+  whole.stats_ = stats_;
+  GrainPairList& pairs = whole.pairs_;
+  pairs.row_start.push_back(0);
+  std::vector<std::uint32_t> cells;
+  whole.wall_lists_.resize(walls_.size());
+  for (const std::string& part : parts) {
+    ByteReader r(part, kSubject);
+    const auto owned = r.value<std::uint64_t>();
+    for (std::uint64_t g = 0; g < owned; ++g) {
+      read_grain(r, whole.p_);
+      whole.bounds_.position_at_build.push_back(r.value<Vec3>());
+      whole.activity_.awake.push_back(r.value<GrainActivity::Flag>());
+      const auto row = r.value<std::uint32_t>();
+      for (std::uint32_t q = 0; q < row; ++q) {
+        pairs.partner.push_back(static_cast<std::uint32_t>(r.value<std::uint64_t>()));
+        pairs.shear.push_back(r.value<Vec3>());
+        if (rolling) pairs.rolling.push_back(r.value<Vec3>());
+        pairs.force.push_back(r.value<Vec3>());
+        pairs.overlap.push_back(r.value<double>());
+      }
+      pairs.row_start.push_back(static_cast<std::uint32_t>(pairs.partner.size()));
+    }
+    const std::vector<std::uint32_t> slab_cells = r.vector<std::uint32_t>(std::uint64_t{1} << 34);
+    cells.insert(cells.end(), slab_cells.begin(), slab_cells.end());
+    for (ContactList& list : whole.wall_lists_) {
+      const auto entries = r.value<std::uint64_t>();
+      for (std::uint64_t e = 0; e < entries; ++e) {
+        list.grain.push_back(static_cast<std::uint32_t>(r.value<std::uint64_t>()));
+        list.history.push_back(r.value<ContactHistory>());
+        list.force.push_back(r.value<Vec3>());
+        list.overlap.push_back(r.value<double>());
+      }
+    }
+  }
+  whole.grain_count_ = static_cast<std::uint32_t>(whole.p_.size());
+  std::vector<std::uint32_t> large(p_.size() - grain_count_);
+  std::iota(large.begin(), large.end(), grain_count_);
+  whole.p_.append(p_.subset(large));
+  pairs.owner.resize(pairs.partner.size());
+  pairs.set_owners(0, whole.grain_count_);
+  whole.stats_.pairs = pairs.size();
+  whole.grid_ = grid_.whole(cells);
+  whole.activity_.touched.assign(whole.grain_count_, 0);
+  whole.frozen_grains_ = frozen_grains_;
+  whole.blocks_.split(whole.pairs_, whole.grain_count_);
+  whole.lay_out_activity();
+  whole.balance_threads();
+  return whole;
+}
+
+}  // namespace gdrag::dem

@@ -1,0 +1,57 @@
+#pragma once
+// How the grains are spread over the processes (MPI ranks) of one run: slabs of whole cell
+// planes across the cell grid's slowest axis, each rank owning the grains of its planes and
+// holding ghost copies of the grains in the plane on either side (a cell is as wide as any
+// pair's reach, so one plane holds every partner an owned grain can have).
+//
+// The split keeps one process's bits. The grains are in the grid's cell order, plane by plane,
+// so the global order is rank 0's owned grains, then rank 1's, …; each rank holds a contiguous
+// piece of that order with its ghosts in the same order, builds the same pair rows for its
+// owned grains (the half stencil finds the same partners, in the same order) and evaluates
+// every pair it holds, keeping the shares for the grains it owns (a pair across a boundary is
+// evaluated on both sides, the same arithmetic on the same inputs). So every owned grain sums
+// the shares one process would sum, in the same order. Contact history travels with the grain
+// that holds its pair's row (the lower index, as in one process) and is laid back onto the new
+// list by the engine's own carrying; maxima (the grains' drift, which decides the rebuilds) are
+// exact over ranks.
+#include <cstdint>
+#include <vector>
+
+#include "gdrag/parallel/communicator.hpp"
+
+namespace gdrag::dem {
+
+struct Decomposition {
+  const parallel::Communicator* comm = nullptr;  // null: one process, nothing spread
+  // Rank r owns the planes [first_plane[r], first_plane[r + 1]) of the grid.
+  std::vector<std::int64_t> first_plane;
+  // The grains owned here are [owned_begin, owned_end) of this rank's grains, the first of
+  // them global_offset-th in the global order; the others are ghosts.
+  std::uint32_t owned_begin = 0, owned_end = 0;
+  std::uint64_t global_offset = 0;
+  // Each grain's index in the global order, ghosts too (as of the last rebuild).
+  std::vector<std::uint64_t> global_index;
+  // The ranks beside this one: the owned grains it holds as ghosts, and its grains held here.
+  struct Neighbor {
+    int rank = 0;
+    std::uint32_t send_begin = 0, send_end = 0;
+    std::uint32_t receive_begin = 0, receive_end = 0;
+  };
+  std::vector<Neighbor> neighbors;
+  // Bytes and messages this rank has sent in ghost updates and migrations (the profile).
+  std::uint64_t bytes_sent = 0, messages_sent = 0;
+
+  bool active() const { return comm != nullptr; }
+  int rank() const { return comm->rank(); }
+  // The rank that owns a plane (the last of the ranks whose range holds it).
+  int owner_of(std::int64_t plane) const;
+  std::int64_t first_of(int rank) const { return first_plane[rank]; }
+  std::int64_t end_of(int rank) const { return first_plane[rank + 1]; }
+};
+
+// Cuts the planes into `ranks` consecutive slabs of about equal grains: rank r's slab starts
+// where the grains before it come nearest to r/ranks of all of them. With few planes or grains
+// piled in one plane, some slabs are empty.
+std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& grains_per_plane, int ranks);
+
+}  // namespace gdrag::dem

@@ -1,0 +1,232 @@
+#include "gdrag/parallel/communicator.hpp"
+
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#ifdef GDRAG_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace gdrag::parallel {
+namespace {
+
+Communicator& world_instance() {
+  static Communicator world;
+  return world;
+}
+
+#ifdef GDRAG_WITH_MPI
+bool mpi_running() {
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  return initialized && !finalized;
+}
+
+// The launchers' marks in a rank's environment (Open MPI, MPICH/Hydra, PMIx, Slurm's srun).
+bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"})
+    if (std::getenv(name)) return true;
+  return false;
+}
+
+void check(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI failed in ") + what);
+}
+#endif
+
+}  // namespace
+
+const Communicator& Communicator::world() {
+  return world_instance();
+}
+
+bool built_with_mpi() {
+#ifdef GDRAG_WITH_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+Session::Session([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv) {
+#ifdef GDRAG_WITH_MPI
+  if (!launched_by_mpi()) return;
+  int provided = 0;
+  // Only the main thread calls MPI (OpenMP threads never do).
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  // A failed call returns instead of aborting, so that its message names what failed.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  Communicator& world = world_instance();
+  MPI_Comm_rank(MPI_COMM_WORLD, &world.rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &world.size_);
+#endif
+}
+
+Session::~Session() {
+#ifdef GDRAG_WITH_MPI
+  if (mpi_running()) MPI_Finalize();
+#endif
+}
+
+#ifdef GDRAG_WITH_MPI
+
+void Communicator::max(std::span<double> values) const {
+  if (!distributed() || values.empty()) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE,
+                      MPI_MAX, MPI_COMM_WORLD),
+        "a maximum");
+}
+
+void Communicator::min(std::span<double> values) const {
+  if (!distributed() || values.empty()) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE,
+                      MPI_MIN, MPI_COMM_WORLD),
+        "a minimum");
+}
+
+void Communicator::sum(std::span<std::uint64_t> values) const {
+  if (!distributed() || values.empty()) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_UINT64_T,
+                      MPI_SUM, MPI_COMM_WORLD),
+        "a sum");
+}
+
+std::uint64_t Communicator::exclusive_sum(std::uint64_t value) const {
+  if (!distributed()) return 0;
+  std::uint64_t before = 0;
+  check(MPI_Exscan(&value, &before, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD), "a prefix sum");
+  return rank_ == 0 ? 0 : before;  // MPI leaves rank 0's result undefined
+}
+
+std::vector<std::string> Communicator::exchange(const std::vector<std::string>& outgoing) const {
+  if (!distributed()) return outgoing;
+  const int n = size_;
+  // Counts first, then the bytes; a message over 2 GiB would need MPI's large-count calls.
+  std::vector<int> send_counts(n), receive_counts(n), send_offsets(n + 1, 0),
+      receive_offsets(n + 1, 0);
+  for (int r = 0; r < n; ++r) {
+    if (outgoing[r].size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) / 2)
+      throw std::runtime_error("a message between ranks exceeds 1 GiB");
+    send_counts[r] = static_cast<int>(outgoing[r].size());
+  }
+  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT,
+                     MPI_COMM_WORLD),
+        "an exchange of sizes");
+  std::string send;
+  for (int r = 0; r < n; ++r) {
+    send_offsets[r + 1] = send_offsets[r] + send_counts[r];
+    receive_offsets[r + 1] = receive_offsets[r] + receive_counts[r];
+    send += outgoing[r];
+  }
+  std::string receive(static_cast<std::size_t>(receive_offsets[n]), '\0');
+  check(
+      MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_BYTE, receive.data(),
+                    receive_counts.data(), receive_offsets.data(), MPI_BYTE, MPI_COMM_WORLD),
+      "an exchange");
+  std::vector<std::string> incoming(n);
+  for (int r = 0; r < n; ++r) incoming[r] = receive.substr(receive_offsets[r], receive_counts[r]);
+  return incoming;
+}
+
+void Communicator::swap_with(std::span<const int> peers,
+                             std::span<const std::span<const double>> send,
+                             std::span<const std::span<double>> receive) const {
+  std::vector<MPI_Request> requests(2 * peers.size());
+  for (std::size_t i = 0; i < peers.size(); ++i) {
+    check(MPI_Irecv(receive[i].data(), static_cast<int>(receive[i].size()), MPI_DOUBLE, peers[i], 0,
+                    MPI_COMM_WORLD, &requests[2 * i]),
+          "a halo receive");
+    check(MPI_Isend(send[i].data(), static_cast<int>(send[i].size()), MPI_DOUBLE, peers[i], 0,
+                    MPI_COMM_WORLD, &requests[2 * i + 1]),
+          "a halo send");
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+        "a halo exchange");
+}
+
+std::vector<std::string> Communicator::gather(const std::string& mine) const {
+  if (!distributed()) return {mine};
+  const int n = size_;
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(root() ? n : 0), offsets(root() ? n + 1 : 0, 0);
+  check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD),
+        "a gather of sizes");
+  std::string all;
+  if (root()) {
+    for (int r = 0; r < n; ++r) offsets[r + 1] = offsets[r] + counts[r];
+    all.resize(static_cast<std::size_t>(offsets[n]));
+  }
+  check(MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), offsets.data(),
+                    MPI_BYTE, 0, MPI_COMM_WORLD),
+        "a gather");
+  std::vector<std::string> parts;
+  if (root())
+    for (int r = 0; r < n; ++r) parts.push_back(all.substr(offsets[r], counts[r]));
+  return parts;
+}
+
+std::string Communicator::broadcast(std::string bytes) const {
+  if (!distributed()) return bytes;
+  std::uint64_t size = bytes.size();
+  check(MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "a broadcast of a size");
+  bytes.resize(size);
+  check(MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD),
+        "a broadcast");
+  return bytes;
+}
+
+void Communicator::barrier() const {
+  if (distributed()) check(MPI_Barrier(MPI_COMM_WORLD), "a barrier");
+}
+
+void Communicator::abort(int exit_code) const {
+  if (mpi_running()) MPI_Abort(MPI_COMM_WORLD, exit_code);
+  std::_Exit(exit_code);
+}
+
+#else  // one process: every collective is the identity
+
+void Communicator::max(std::span<double>) const {}
+void Communicator::min(std::span<double>) const {}
+void Communicator::sum(std::span<std::uint64_t>) const {}
+std::uint64_t Communicator::exclusive_sum(std::uint64_t) const {
+  return 0;
+}
+std::vector<std::string> Communicator::exchange(const std::vector<std::string>& outgoing) const {
+  return outgoing;
+}
+void Communicator::swap_with(std::span<const int> peers, std::span<const std::span<const double>>,
+                             std::span<const std::span<double>>) const {
+  if (!peers.empty()) throw std::logic_error("a halo exchange in a single process");
+}
+std::vector<std::string> Communicator::gather(const std::string& mine) const {
+  return {mine};
+}
+std::string Communicator::broadcast(std::string bytes) const {
+  return bytes;
+}
+void Communicator::barrier() const {}
+void Communicator::abort(int exit_code) const {
+  std::_Exit(exit_code);
+}
+
+#endif
+
+double Communicator::max(double value) const {
+  max(std::span<double>(&value, 1));
+  return value;
+}
+
+std::uint64_t Communicator::sum(std::uint64_t value) const {
+  sum(std::span<std::uint64_t>(&value, 1));
+  return value;
+}
+
+bool Communicator::any(bool value) const {
+  double v = value ? 1.0 : 0.0;
+  return max(v) > 0;
+}
+
+}  // namespace gdrag::parallel

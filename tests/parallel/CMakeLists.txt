@@ -1,0 +1,23 @@
+# The engine over MPI ranks: one executable, run by mpiexec on 1, 2 and 3 ranks (more ranks
+# than cores here: oversubscribed, which Open MPI allows by these variables, as it allows root).
+if(NOT GDRAG_MPI)
+  return()
+endif()
+add_executable(test_parallel decomposition_test.cpp)
+target_include_directories(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_parallel PRIVATE gdrag_scenario GTest::gtest)
+foreach(ranks 1 2 3)
+  add_test(NAME parallel.ranks${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:test_parallel> ${MPIEXEC_POSTFLAGS})
+  set_tests_properties(parallel.ranks${ranks} PROPERTIES
+    LABELS parallel TIMEOUT 300
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()
+
+# The commands under mpiexec, from the outside (each test starts mpiexec itself).
+gdrag_add_test(parallel_commands
+  SOURCES run_command_test.cpp
+  DEPENDS gdrag_io
+  TIMEOUT 300)
+target_compile_definitions(test_parallel_commands PRIVATE GDRAG_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -1,0 +1,159 @@
+// The engine spread over MPI ranks gives the bits of one process. Run under mpirun with any
+// number of ranks (ctest runs 1, 2 and 3, oversubscribed): every rank builds the same engine,
+// steps one copy on its own (the reference) and one spread over all ranks, and rank 0 compares
+// every grain's state, bit for bit. Collectives run on every rank whatever a check finds, so a
+// failing check never leaves a rank waiting.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <optional>
+#include <random>
+
+#include "dem/dem_test_support.hpp"
+#include "gdrag/dem/engine.hpp"
+#include "gdrag/parallel/communicator.hpp"
+
+namespace gdrag {
+namespace {
+
+using parallel::Communicator;
+
+// A column of grains falling in a box onto its floor: contacts with friction and rolling
+// friction form while the grains cross the slabs, which are cut across z (the box's long axis).
+std::string falling_column(int nx, int nz, double rolling_friction) {
+  const double r = 1e-3, spacing = 2.3e-3;
+  const double width = nx * spacing;
+  std::string text = fmt::format(
+      "[simulation]\ndt = 2e-7\nduration = 1\nrolling_model = \"{}\"\n"
+      "[gravity]\nvector = [0, 0, -9.81]\n",
+      rolling_friction > 0 ? "epsd" : "none");
+  text += test::material_toml({"m", 1e7, 0.3, 1000, 0.5, 0.5});
+  text += fmt::format("rolling_friction = {}\n", rolling_friction);
+  const char* normals[] = {"[1,0,0]", "[-1,0,0]", "[0,1,0]", "[0,-1,0]", "[0,0,1]"};
+  for (int w = 0; w < 5; ++w) {
+    Vec3 point = Vec3::Zero();
+    point[w / 2] = (w % 2 == 0) ? 0.0 : width;
+    text += fmt::format(
+        "[[walls]]\ntype = \"plane\"\npoint = [{}, {}, {}]\nnormal = {}\nmaterial = \"m\"\n",
+        point.x(), point.y(), point.z(), normals[w]);
+  }
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.1e-3, 0.1e-3), speed(-0.3, 0.3);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const Vec3 x =
+            Vec3(i + 0.5, j + 0.5, k + 0.5) * spacing + Vec3(jitter(rng), jitter(rng), jitter(rng));
+        // Faster low in the column: the grains pile onto each other while they fall.
+        const Vec3 v(speed(rng), speed(rng), speed(rng) - 2.0 * (nz - k) / nz);
+        text += test::particle_toml(x, v, Vec3(500 * speed(rng), 500 * speed(rng), 0), r, "m");
+      }
+  return text;
+}
+
+// Every grain's state, bit for bit, by id (both stores in the global order).
+void expect_same_grains(const dem::ParticleStore& one, const dem::ParticleStore& spread) {
+  ASSERT_EQ(one.size(), spread.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    const bool same = one.id[k] == spread.id[k] && one.position[k] == spread.position[k] &&
+                      one.velocity[k] == spread.velocity[k] &&
+                      one.angular_velocity[k] == spread.angular_velocity[k] &&
+                      one.force[k] == spread.force[k] && one.torque[k] == spread.torque[k];
+    if (!same && differ++ < 3)
+      ADD_FAILURE() << "grain " << k << " (id " << one.id[k] << " vs " << spread.id[k]
+                    << ") differs: x " << one.position[k].transpose() << " vs "
+                    << spread.position[k].transpose();
+  }
+  EXPECT_EQ(differ, 0u) << "grains of " << one.size() << " differ";
+}
+
+std::string saved(const dem::Engine& engine) {
+  std::string bytes;
+  engine.save_to(bytes);
+  return bytes;
+}
+
+// The spread engine against one process: the grains, the contacts, the energy and the saved
+// state (which rank 0 assembles into one process's bytes).
+void expect_same_engines(const dem::Engine& one, const dem::Engine& spread) {
+  const Communicator& world = Communicator::world();
+  const dem::ParticleStore gathered = spread.gather_particles();
+  const std::size_t contacts = spread.contact_count();
+  const dem::EnergyReport energy = spread.energy();
+  const std::optional<dem::Engine> whole =
+      world.distributed() ? spread.assembled() : std::optional<dem::Engine>(spread);
+  const std::uint64_t ghosts = spread.grain_count() - (spread.owned_end() - spread.owned_begin());
+  const std::uint64_t all_ghosts = world.sum(ghosts);
+  if (!world.root()) return;
+  if (world.distributed()) {
+    EXPECT_GT(all_ghosts, 0u);
+  }
+  EXPECT_EQ(spread.neighbor_stats().rebuilds, one.neighbor_stats().rebuilds);
+  EXPECT_EQ(contacts, one.contact_count());
+  const dem::EnergyReport e1 = one.energy();
+  EXPECT_EQ(std::memcmp(&energy, &e1, sizeof energy), 0)
+      << "kinetic " << energy.translational << " vs " << e1.translational;
+  expect_same_grains(one.particles(), gathered);
+  ASSERT_TRUE(whole.has_value());
+  EXPECT_TRUE(saved(*whole) == saved(one)) << "the assembled state differs from one process's";
+}
+
+void compare_runs(const std::string& config, std::uint64_t steps) {
+  dem::Engine one = test::engine_from_toml(config);
+  one.run(steps);
+  EXPECT_GT(one.neighbor_stats().rebuilds, 3u) << "the grains should have moved across cells";
+  EXPECT_GT(one.contact_count(), one.grain_count() / 4) << "the grains should touch";
+  dem::Engine spread = test::engine_from_toml(config);
+  spread.distribute(Communicator::world());
+  // In pieces, as the commands run it: a run's end closes the grains' kicks.
+  spread.run(steps / 3);
+  spread.run(steps - steps / 3);
+  expect_same_engines(one, spread);
+}
+
+TEST(Decomposition, AFallingColumnWithFrictionGivesTheBitsOfOneProcess) {
+  compare_runs(falling_column(8, 40, 0.0), 8000);
+}
+
+TEST(Decomposition, RollingFrictionHistoryTravelsWithItsGrains) {
+  compare_runs(falling_column(6, 30, 0.1), 8000);
+}
+
+// A state saved by one process (or assembled from ranks: the same bytes), loaded on every rank
+// and spread as its last rebuild left it, goes on as one process does.
+TEST(Decomposition, AStateSavedMidRunGoesOnSpreadOverTheRanks) {
+  const std::string config = falling_column(8, 40, 0.1);
+  dem::Engine one = test::engine_from_toml(config);
+  one.run(3001);
+  const std::string state = saved(one);
+  one.run(4000);
+  dem::Engine spread = dem::Engine::load_from(state);
+  spread.distribute(Communicator::world());
+  spread.run(4000);
+  expect_same_engines(one, spread);
+}
+
+TEST(Decomposition, CutPlanesSharesTheGrainsAndLeavesSlabsEmptyOnlyWhenPlanesRunOut) {
+  const std::vector<std::int64_t> even = dem::cut_planes({10, 10, 10, 10}, 2);
+  EXPECT_EQ(even, (std::vector<std::int64_t>{0, 2, 4}));
+  const std::vector<std::int64_t> skewed = dem::cut_planes({1, 1, 1, 30}, 2);
+  EXPECT_EQ(skewed, (std::vector<std::int64_t>{0, 3, 4}));
+  const std::vector<std::int64_t> few = dem::cut_planes({5, 5}, 3);
+  EXPECT_EQ(few.front(), 0);
+  EXPECT_EQ(few.back(), 2);
+  EXPECT_TRUE(std::is_sorted(few.begin(), few.end()));
+}
+
+}  // namespace
+}  // namespace gdrag
+
+int main(int argc, char** argv) {
+  const gdrag::parallel::Session mpi(argc, argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  // One rank's report is enough: the others say only what fails there.
+  if (!gdrag::parallel::Communicator::world().root())
+    delete ::testing::UnitTest::GetInstance()->listeners().Release(
+        ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+  return RUN_ALL_TESTS();
+}
