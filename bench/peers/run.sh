@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Side-by-side throughput on a settled bed: gdrag on 1 and 2 threads, LIGGGHTS 3.8 on 1 process,
-# LAMMPS on 2 MPI ranks split along x. Same law, walls, dt (5e-6 s) and skin (0.4 mm); each
+# Side-by-side throughput on a settled bed: gdrag on 1 and 2 threads and on 2 MPI ranks of one
+# thread each, LIGGGHTS 3.8 on 1 process, LAMMPS on 2 MPI ranks split along x. Same law, walls, dt (5e-6 s) and skin (0.4 mm); each
 # times STEPS steps after 200 warm-up steps. Prints particle-steps/s for each and the ratios.
 # Needs `scripts/install-deps.sh --peers`.
 #
@@ -8,7 +8,7 @@
 #   Without a packing: the shared settled 50,000-grain bed (../shared/bench, cylinder 0.08 m).
 #   With one (x,y,z,radius columns; e.g. `gdrag packing prepared.gdck --out bed.csv` of a bed
 #   gdrag prepared): that bed, in a cylinder of the given radius on the floor z = 0.
-#   ROUNDS (default 1): run the four N times in turn and take the ratios of the medians. On a
+#   ROUNDS (default 1): run the five N times in turn and take the ratios of the medians. On a
 #   shared machine one code's rate moves by up to 30 % between minutes; rounds spread that over
 #   all four.
 set -euo pipefail
@@ -55,6 +55,12 @@ gdrag_rate() {
     tail -n 1 | awk '{print $2}'
 }
 
+gdrag_ranks_rate() {  # 2 ranks × 1 thread (mpirun as for LAMMPS)
+  OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np 2 "$gdrag" bench \
+    "$here/gdrag-bed50k.toml" "${gdrag_bed[@]}" --steps "$steps" --threads 1 |
+    tail -n 1 | awk '{print $2}'
+}
+
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -n 1), $(nproc) cores"
 echo "bed: $particles grains, cylinder radius $radius m"
 bed_inputs() {  # the shared input with this bed's data file and cylinder
@@ -73,22 +79,25 @@ lammps_rate() {
 }
 median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) }'; }
 
-all_g1=() all_g2=() all_l1=() all_m2=()
+all_g1=() all_g2=() all_r2=() all_l1=() all_m2=()
 for ((round = 1; round <= rounds; round++)); do
   [[ $rounds -gt 1 ]] && echo "round $round of $rounds"
   g1=$(gdrag_rate 1); echo "gdrag    1 thread : $g1 particle-steps/s"
   g2=$(gdrag_rate 2); echo "gdrag    2 threads: $g2 particle-steps/s"
+  r2=$(gdrag_ranks_rate); echo "gdrag    2 ranks  : $r2 particle-steps/s"
   l1=$(liggghts_rate); echo "LIGGGHTS 1 process: $l1 particle-steps/s"
   m2=$(lammps_rate); echo "LAMMPS   2 ranks  : $m2 particle-steps/s"
-  all_g1+=("$g1") all_g2+=("$g2") all_l1+=("$l1") all_m2+=("$m2")
+  all_g1+=("$g1") all_g2+=("$g2") all_r2+=("$r2") all_l1+=("$l1") all_m2+=("$m2")
 done
 if [[ $rounds -gt 1 ]]; then
-  g1=$(median "${all_g1[@]}") g2=$(median "${all_g2[@]}")
+  g1=$(median "${all_g1[@]}") g2=$(median "${all_g2[@]}") r2=$(median "${all_r2[@]}")
   l1=$(median "${all_l1[@]}") m2=$(median "${all_m2[@]}")
-  echo "medians of $rounds rounds: gdrag 1 thread $g1, 2 threads $g2, LIGGGHTS $l1, LAMMPS $m2"
+  echo "medians of $rounds rounds: gdrag 1 thread $g1, 2 threads $g2, 2 ranks $r2, LIGGGHTS $l1, LAMMPS $m2"
 fi
-awk -v g1="$g1" -v g2="$g2" -v l1="$l1" -v m2="$m2" 'BEGIN {
+awk -v g1="$g1" -v g2="$g2" -v r2="$r2" -v l1="$l1" -v m2="$m2" 'BEGIN {
   printf "gdrag 1 thread / LIGGGHTS 1 process: %.2f (aim >= 3)\n", g1 / l1
   printf "gdrag 2 threads / gdrag 1 thread   : %.2f (aim >= 1.8)\n", g2 / g1
   printf "gdrag 2 threads / LAMMPS 2 ranks   : %.2f (aim >= 3)\n", g2 / m2
+  printf "gdrag 2 ranks / gdrag 2 threads    : %.2f (aim >= 0.9)\n", r2 / g2
+  printf "gdrag 2 ranks / LAMMPS 2 ranks     : %.2f (aim >= 3)\n", r2 / m2
 }'

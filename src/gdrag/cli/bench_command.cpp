@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "gdrag/cli/cli_support.hpp"
 #include "gdrag/cli/impact_report.hpp"
 #include "gdrag/core/error.hpp"
@@ -64,6 +66,15 @@ void add_bench_command(CLI::App& app) {
             "pair pass; {} contacts at the end\n",
             r.wall_time, r.neighbors.rebuilds, r.neighbors.large_refreshes, r.drifts_in_pair_pass,
             r.contacts);
+        for (std::size_t rank = 0; rank < r.profile.size(); ++rank) {
+          const scenario::BenchResult::RankProfile& p = r.profile[rank];
+          fmt::print(
+              "  rank {}: {} grains, {} ghosts ({:.1f} %); {:.0f} bytes and {:.1f} messages sent a "
+              "step; {:.3f} s ({:.1f} %) in communication and waiting\n",
+              rank, p.owned, p.ghosts, 100.0 * p.ghosts / std::max<double>(p.owned, 1),
+              p.bytes_per_step, p.messages_per_step, p.seconds_communicating,
+              100.0 * p.seconds_communicating / std::max(r.wall_time, 1e-30));
+        }
         fmt::print("particle-steps/s: {:.4g}\n", r.particle_steps_per_second);
       },
       Ranks::many);

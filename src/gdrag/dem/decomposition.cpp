@@ -213,9 +213,12 @@ void Engine::migrate_grains() {
       lo[a] = std::min(lo[a], p_.position[k][a]);
       hi[a] = std::max(hi[a], p_.position[k][a]);
     }
-  comm.min(lo);
-  comm.max(hi);
-  const std::uint64_t total = comm.sum(std::uint64_t{d.owned_end - d.owned_begin});
+  std::uint64_t total = d.owned_end - d.owned_begin;
+  d.timed([&] {
+    comm.min(lo);
+    comm.max(hi);
+    total = comm.sum(total);
+  });
   grid_.shape(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2]), total, largest_grain_radius_,
               settings_.skin);
 
@@ -227,7 +230,7 @@ void Engine::migrate_grains() {
     plane[k] = grid_.plane_of(p_.position[k]);
     ++per_plane[plane[k]];
   }
-  comm.sum(per_plane);
+  d.timed([&] { comm.sum(per_plane); });
   d.first_plane = cut_planes(per_plane, ranks);
 
   // Each owned grain goes to the rank that owns its plane and, as a ghost, to the ranks whose
@@ -271,7 +274,8 @@ void Engine::migrate_grains() {
       d.bytes_sent += outgoing[r].size();
       ++d.messages_sent;
     }
-  const std::vector<std::string> incoming = comm.exchange(outgoing);
+  std::vector<std::string> incoming;
+  d.timed([&] { incoming = comm.exchange(outgoing); });
   outgoing.clear();
 
   // The grains here, in the order they had (the global order), as one process holds them.
@@ -398,7 +402,7 @@ void Engine::find_owned_and_neighbors() {
   }
   std::vector<std::span<const double>> send_views(sent.begin(), sent.end());
   std::vector<std::span<double>> receive_views(received.begin(), received.end());
-  comm.swap_with(peers, send_views, receive_views);
+  d.timed([&] { comm.swap_with(peers, send_views, receive_views); });
   for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
     const Decomposition::Neighbor& nb = d.neighbors[i];
     for (std::uint32_t k = nb.receive_begin; k < nb.receive_end; ++k) {
@@ -439,7 +443,7 @@ void Engine::update_ghosts() {
   }
   std::vector<std::span<const double>> send_views(sent.begin(), sent.end());
   std::vector<std::span<double>> receive_views(received.begin(), received.end());
-  d.comm->swap_with(peers, send_views, receive_views);
+  d.timed([&] { d.comm->swap_with(peers, send_views, receive_views); });
   for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
     const Decomposition::Neighbor& nb = d.neighbors[i];
     const double* in = received[i].data();
@@ -455,7 +459,7 @@ void Engine::update_ghosts() {
 
 void Engine::reduce_drift_bounds() {
   std::array<double, 3> bounds{bounds_.grain_drift, bounds_.drift, bounds_.speed};
-  decomposition_.comm->max(bounds);
+  decomposition_.timed([&] { decomposition_.comm->max(bounds); });
   bounds_.grain_drift = bounds[0];
   bounds_.drift = bounds[1];
   bounds_.speed = bounds[2];

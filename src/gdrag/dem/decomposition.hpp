@@ -14,6 +14,7 @@
 // that holds its pair's row (the lower index, as in one process) and is laid back onto the new
 // list by the engine's own carrying; maxima (the grains' drift, which decides the rebuilds) are
 // exact over ranks.
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -38,8 +39,17 @@ struct Decomposition {
     std::uint32_t receive_begin = 0, receive_end = 0;
   };
   std::vector<Neighbor> neighbors;
-  // Bytes and messages this rank has sent in ghost updates and migrations (the profile).
+  // The profile: bytes and messages this rank has sent (ghost updates and migrations) and the
+  // wall time it spent in calls that talk to other ranks, waiting for them included.
   std::uint64_t bytes_sent = 0, messages_sent = 0;
+  double seconds_communicating = 0.0;
+  template <class Call>
+  void timed(Call&& call) {
+    const auto start = std::chrono::steady_clock::now();
+    call();
+    seconds_communicating +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
 
   bool active() const { return comm != nullptr; }
   int rank() const { return comm->rank(); }

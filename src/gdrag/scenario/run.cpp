@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <numeric>
 #include <optional>
 
@@ -58,6 +59,8 @@ int use_threads(int threads) {
   return omp_get_max_threads();
 }
 
+using RankProfile = BenchResult::RankProfile;
+
 BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t warmup) {
   BenchResult result;
   result.threads = omp_get_max_threads();
@@ -66,11 +69,26 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
   const std::uint64_t drifts_before = engine.drifts_in_pair_pass();
   const parallel::Communicator& world = parallel::Communicator::world();
   world.barrier();  // spread over ranks, all start the clock together
+  const dem::Decomposition before_run = engine.decomposition();
   const auto start = std::chrono::steady_clock::now();
   engine.run(steps);
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (engine.distributed()) result.wall_time = world.max(result.wall_time);
+  if (engine.distributed()) {
+    result.wall_time = world.max(result.wall_time);
+    const dem::Decomposition& d = engine.decomposition();
+    const double n = static_cast<double>(std::max<std::uint64_t>(steps, 1));
+    RankProfile mine{d.owned_end - d.owned_begin,
+                     engine.grain_count() - (d.owned_end - d.owned_begin),
+                     static_cast<double>(d.bytes_sent - before_run.bytes_sent) / n,
+                     static_cast<double>(d.messages_sent - before_run.messages_sent) / n,
+                     d.seconds_communicating - before_run.seconds_communicating};
+    const std::string bytes(reinterpret_cast<const char*>(&mine), sizeof mine);
+    for (const std::string& part : world.gather(bytes)) {
+      RankProfile& rank = result.profile.emplace_back();
+      std::memcpy(&rank, part.data(), sizeof rank);
+    }
+  }
   result.ranks = world.size();
   result.particles = particle_count(engine);
   result.steps = steps;

@@ -41,6 +41,13 @@ struct BenchResult {
   double particle_steps_per_second = 0.0;
   dem::NeighborStats neighbors;
   std::uint64_t drifts_in_pair_pass = 0;  // timed steps that drifted the grains in the pair pass
+  // Spread over ranks, each rank's part in the timed steps (at rank 0; empty on one process).
+  struct RankProfile {
+    std::uint64_t owned = 0, ghosts = 0;  // grains at the end
+    double bytes_per_step = 0, messages_per_step = 0;
+    double seconds_communicating = 0;  // waiting for the others included
+  };
+  std::vector<RankProfile> profile;
   std::size_t contacts = 0;
 };
 
