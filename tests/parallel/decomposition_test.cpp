@@ -51,6 +51,36 @@ std::string falling_column(int nx, int nz, double rolling_friction) {
   return text;
 }
 
+// Two projectiles five grain radii wide falling at 2 m/s onto a bed wider than deep (its layers
+// closing up at 5 cm/s each): the grid's slowest axis is y, and the slabs' boundaries on 2 and 3
+// ranks (at 1/2 and 1/3 of the width) run under one of them, so its contacts span ranks.
+std::string projectile_onto_bed() {
+  const double r = 1e-3, spacing = 2.05e-3;
+  const int nx = 24, nz = 5;
+  const double width = nx * spacing;
+  std::string text =
+      "[simulation]\ndt = 2e-7\nduration = 1\nrolling_model = \"epsd\"\n"
+      "[gravity]\nvector = [0, 0, -9.81]\n";
+  text += test::material_toml({"m", 1e7, 0.3, 1000, 0.5, 0.5});
+  text += "rolling_friction = 0.1\n";
+  text += test::floor_toml("m");
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.02e-3, 0.02e-3);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i)
+        text += test::particle_toml(
+            Vec3(i + 0.5, j + 0.5, k + 0.5) * spacing + Vec3(jitter(rng), jitter(rng), 0),
+            Vec3(0, 0, -0.05 * (k + 1)), Vec3::Zero(), r, "m");  // the layers close up
+  // On the 2-rank boundary and on one of the 3-rank ones, whichever of x and y is slowest.
+  const double radius = 5e-3, above = nz * spacing + radius + 0.2e-3;
+  text += test::particle_toml(Vec3(width / 2, width / 2, above), Vec3(0, 0.1, -2.0), Vec3(0, 0, 30),
+                              radius, "m");
+  text += test::particle_toml(Vec3(width / 3, 2 * width / 3, above), Vec3(0, -0.1, -2.0),
+                              Vec3(20, 0, 0), radius, "m");
+  return text;
+}
+
 // Every grain's state, bit for bit, by id (both stores in the global order).
 void expect_same_grains(const dem::ParticleStore& one, const dem::ParticleStore& spread) {
   ASSERT_EQ(one.size(), spread.size());
@@ -99,7 +129,11 @@ void expect_same_engines(const dem::Engine& one, const dem::Engine& spread) {
   EXPECT_TRUE(saved(*whole) == saved(one)) << "the assembled state differs from one process's";
 }
 
-void compare_runs(const std::string& config, std::uint64_t steps) {
+struct Runs {
+  dem::Engine one, spread;
+};
+
+Runs compare_runs(const std::string& config, std::uint64_t steps) {
   dem::Engine one = test::engine_from_toml(config);
   one.run(steps);
   EXPECT_GT(one.neighbor_stats().rebuilds, 3u) << "the grains should have moved across cells";
@@ -110,6 +144,7 @@ void compare_runs(const std::string& config, std::uint64_t steps) {
   spread.run(steps / 3);
   spread.run(steps - steps / 3);
   expect_same_engines(one, spread);
+  return {std::move(one), std::move(spread)};
 }
 
 TEST(Decomposition, AFallingColumnWithFrictionGivesTheBitsOfOneProcess) {
@@ -120,18 +155,42 @@ TEST(Decomposition, RollingFrictionHistoryTravelsWithItsGrains) {
   compare_runs(falling_column(6, 30, 0.1), 8000);
 }
 
+TEST(Decomposition, ProjectilesWhoseContactsSpanRanksGiveTheBitsOfOneProcess) {
+  const Runs runs = compare_runs(projectile_onto_bed(), 8000);
+  const std::size_t first = runs.one.grain_count();
+  ASSERT_EQ(runs.one.particles().size(), first + 2) << "projectiles are large particles";
+  std::uint64_t most_ranks = 0;  // touching one projectile at the end
+  for (std::size_t projectile : {first, first + 1}) {
+    EXPECT_GT(runs.one.particles().velocity[projectile].z(), -1.9) << "the bed should slow it";
+    const std::int64_t id = runs.one.particles().id[projectile];
+    bool touches = false;
+    for (const dem::ContactRecord& c : runs.spread.contacts()) touches |= c.i == id || c.j == id;
+    most_ranks = std::max(most_ranks, Communicator::world().sum(std::uint64_t{touches}));
+  }
+  if (Communicator::world().distributed()) {
+    EXPECT_GE(most_ranks, 2u);
+  }
+}
+
 // A state saved by one process (or assembled from ranks: the same bytes), loaded on every rank
 // and spread as its last rebuild left it, goes on as one process does.
-TEST(Decomposition, AStateSavedMidRunGoesOnSpreadOverTheRanks) {
-  const std::string config = falling_column(8, 40, 0.1);
+void continue_spread(const std::string& config, std::uint64_t before, std::uint64_t after) {
   dem::Engine one = test::engine_from_toml(config);
-  one.run(3001);
+  one.run(before);
   const std::string state = saved(one);
-  one.run(4000);
+  one.run(after);
   dem::Engine spread = dem::Engine::load_from(state);
   spread.distribute(Communicator::world());
-  spread.run(4000);
+  spread.run(after);
   expect_same_engines(one, spread);
+}
+
+TEST(Decomposition, AStateSavedMidRunGoesOnSpreadOverTheRanks) {
+  continue_spread(falling_column(8, 40, 0.1), 3001, 4000);
+}
+
+TEST(Decomposition, AStateWithProjectilesInContactGoesOnSpreadOverTheRanks) {
+  continue_spread(projectile_onto_bed(), 5003, 3000);
 }
 
 TEST(Decomposition, CutPlanesSharesTheGrainsAndLeavesSlabsEmptyOnlyWhenPlanesRunOut) {

@@ -55,10 +55,44 @@ struct PairRecord {
   Vec3 shear, rolling, force;
   double overlap;
 };
-struct WallRecord {
+struct WallRecord {  // also a large particle's contact: `wall` is then its list's number
   std::uint32_t wall;
   ContactHistory history;
 };
+
+// The entries of a grain in lists sorted by grain, as records.
+void list_records(const std::vector<const ContactList*>& lists, std::uint32_t k,
+                  std::vector<WallRecord>& records) {
+  records.clear();
+  for (std::size_t l = 0; l < lists.size(); ++l) {
+    const ContactList& list = *lists[l];
+    const auto at = std::lower_bound(list.grain.begin(), list.grain.end(), k);
+    if (at != list.grain.end() && *at == k)
+      records.push_back({static_cast<std::uint32_t>(l), list.history[at - list.grain.begin()]});
+  }
+}
+
+// The lists rebuilt from records held by grains (arrival index), in the order now (`index`).
+void lists_from_records(const std::vector<ContactList*>& lists,
+                        const std::vector<WallRecord>& records,
+                        const std::vector<std::uint32_t>& holder,
+                        const std::vector<std::uint32_t>& index) {
+  for (std::size_t l = 0; l < lists.size(); ++l) {
+    std::vector<std::pair<std::uint32_t, ContactHistory>> entries;
+    for (std::size_t q = 0; q < records.size(); ++q)
+      if (records[q].wall == l) entries.emplace_back(index[holder[q]], records[q].history);
+    std::sort(entries.begin(), entries.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    ContactList& list = *lists[l];
+    list.start({});
+    for (const auto& [grain, history] : entries) {
+      list.grain.push_back(grain);
+      list.history.push_back(history);
+      list.force.push_back(Vec3::Zero());
+      list.overlap.push_back(0.0);
+    }
+  }
+}
 
 // The first grain in [begin, end) whose plane is `plane` or later (the grains are in plane
 // order).
@@ -104,8 +138,6 @@ void read_grain(ByteReader& r, ParticleStore& p) {
 
 void Engine::distribute(const parallel::Communicator& comm) {
   if (distributed()) fail("the engine is spread over ranks already");
-  if (grain_count_ != p_.size())
-    fail("large particles (a projectile) over several ranks: not yet; run on one rank");
   if (settings_.activity.adaptive())
     fail("adaptive activity over several ranks: not yet; run on one rank or with activity exact");
   if (!settings_.sort_particles)
@@ -121,7 +153,11 @@ void Engine::distribute(const parallel::Communicator& comm) {
   // Not stepped yet: rank 0 starts with every grain, and the first step's rebuild sends each
   // to the rank that owns it.
   if (!comm.root()) {
-    p_ = ParticleStore{};
+    p_ = p_.subset(large_particle_indices());  // every rank has the large particles
+    for (std::size_t q = 0; q < large_lists_.size(); ++q) {
+      large_lists_[q].owner = static_cast<std::uint32_t>(q);
+      large_lists_[q].start({});
+    }
     grain_count_ = 0;
     activity_.reset(0);
     bounds_.position_at_build.clear();
@@ -155,6 +191,7 @@ void Engine::keep_own_slab() {
 
   std::vector<std::uint32_t> kept(g1 - g0);
   std::iota(kept.begin(), kept.end(), g0);
+  for (std::uint32_t k : large_particle_indices()) kept.push_back(k);
   p_ = p_.subset(kept);
   std::vector<GrainActivity::Flag> awake(activity_.awake.begin() + g0,
                                          activity_.awake.begin() + g1);
@@ -187,6 +224,26 @@ void Engine::keep_own_slab() {
         own_list.grain.push_back(list.grain[entry] - g0);
         own_list.history.push_back(list.history[entry]);
         own_list.force.push_back(list.force[entry]);
+        own_list.overlap.push_back(list.overlap[entry]);
+      }
+    list = std::move(own_list);
+  }
+  // A large particle's list holds the grains this rank owns.
+  const std::uint32_t owned_first = lo < hi ? plane_start(lo) : g0;
+  const std::uint32_t owned_end = lo < hi ? plane_start(hi) : g0;
+  for (std::size_t q = 0; q < large_lists_.size(); ++q) {
+    LargeList& list = large_lists_[q];
+    LargeList own_list;
+    own_list.owner = (g1 - g0) + static_cast<std::uint32_t>(q);
+    own_list.built_at = list.built_at;
+    own_list.grain_drift_at_build = list.grain_drift_at_build;
+    for (std::size_t entry = 0; entry < list.size(); ++entry)
+      if (list.grain[entry] >= owned_first && list.grain[entry] < owned_end) {
+        own_list.grain.push_back(list.grain[entry] - g0);
+        own_list.history.push_back(list.history[entry]);
+        own_list.force.push_back(list.force[entry]);
+        own_list.owner_torque.push_back(list.owner_torque[entry]);
+        own_list.grain_torque.push_back(list.grain_torque[entry]);
         own_list.overlap.push_back(list.overlap[entry]);
       }
     list = std::move(own_list);
@@ -238,7 +295,10 @@ void Engine::migrate_grains() {
   const bool rolling = pairs_.keeps_rolling();
   std::vector<std::string> outgoing(ranks);
   std::vector<PairRecord> pair_records;
-  std::vector<WallRecord> wall_records;
+  std::vector<WallRecord> wall_records, large_records;
+  std::vector<const ContactList*> walls_before, large_before;
+  for (const ContactList& list : wall_lists_) walls_before.push_back(&list);
+  for (const LargeList& list : large_lists_) large_before.push_back(&list);
   auto pack = [&](std::string& bytes, std::uint32_t k) {
     ByteWriter w(bytes);
     w.value<std::uint64_t>(d.global_offset + (k - d.owned_begin));
@@ -246,6 +306,7 @@ void Engine::migrate_grains() {
     w.value(activity_.awake[k]);
     w.vector(pair_records);
     w.vector(wall_records);
+    w.vector(large_records);
   };
   for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
     pair_records.clear();
@@ -254,14 +315,8 @@ void Engine::migrate_grains() {
         pair_records.push_back({p_.id[pairs_.partner[q]], pairs_.shear[q],
                                 rolling ? pairs_.rolling[q] : Vec3::Zero(), pairs_.force[q],
                                 pairs_.overlap[q]});
-    wall_records.clear();
-    for (std::size_t w = 0; w < wall_lists_.size(); ++w) {
-      const ContactList& list = wall_lists_[w];
-      const auto at = std::lower_bound(list.grain.begin(), list.grain.end(), k);
-      if (at != list.grain.end() && *at == k)
-        wall_records.push_back(
-            {static_cast<std::uint32_t>(w), list.history[at - list.grain.begin()]});
-    }
+    list_records(walls_before, k, wall_records);
+    list_records(large_before, k, large_records);
     const int owner = d.owner_of(plane[k]);
     pack(outgoing[owner], k);
     if (plane[k] > 0 && d.owner_of(plane[k] - 1) != owner)
@@ -282,9 +337,10 @@ void Engine::migrate_grains() {
   ParticleStore arrived;
   std::vector<std::uint64_t> global;
   std::vector<GrainActivity::Flag> awake;
-  std::vector<std::uint32_t> pair_holder, wall_holder;  // arrival index of each record's grain
+  // The arrival index of each record's grain.
+  std::vector<std::uint32_t> pair_holder, wall_holder, large_holder;
   std::vector<PairRecord> pairs_in;
-  std::vector<WallRecord> walls_in;
+  std::vector<WallRecord> walls_in, large_in;
   for (const std::string& message : incoming) {
     ByteReader r(message, kSubject);
     while (!r.at_end()) {
@@ -300,6 +356,10 @@ void Engine::migrate_grains() {
         walls_in.push_back(record);
         wall_holder.push_back(index);
       }
+      for (const WallRecord& record : r.vector<WallRecord>(1 << 20)) {
+        large_in.push_back(record);
+        large_holder.push_back(index);
+      }
     }
   }
   const auto n = static_cast<std::uint32_t>(global.size());
@@ -310,8 +370,11 @@ void Engine::migrate_grains() {
   arrived.permute(by_global);
   std::vector<std::uint32_t> index_of_arrival(n);
   for (std::uint32_t k = 0; k < n; ++k) index_of_arrival[by_global[k]] = k;
+  arrived.append(p_.subset(large_particle_indices()));  // the large particles stay
   p_ = std::move(arrived);
   grain_count_ = n;
+  for (std::size_t q = 0; q < large_lists_.size(); ++q)
+    large_lists_[q].owner = static_cast<std::uint32_t>(n + q);
   activity_.reset(n);
   for (std::uint32_t k = 0; k < n; ++k) activity_.awake[k] = awake[by_global[k]];
 
@@ -331,22 +394,11 @@ void Engine::migrate_grains() {
     old.overlap.push_back(pairs_in[q].overlap);
   }
   pairs_ = std::move(old);  // the rebuild's old list (it swaps it out before building)
-  for (std::size_t w = 0; w < wall_lists_.size(); ++w) {
-    std::vector<std::pair<std::uint32_t, ContactHistory>> entries;
-    for (std::size_t q = 0; q < walls_in.size(); ++q)
-      if (walls_in[q].wall == w)
-        entries.emplace_back(index_of_arrival[wall_holder[q]], walls_in[q].history);
-    std::sort(entries.begin(), entries.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
-    ContactList& list = wall_lists_[w];
-    list = ContactList{};
-    for (const auto& [grain, history] : entries) {
-      list.grain.push_back(grain);
-      list.history.push_back(history);
-      list.force.push_back(Vec3::Zero());
-      list.overlap.push_back(0.0);
-    }
-  }
+  std::vector<ContactList*> walls_now, large_now;
+  for (ContactList& list : wall_lists_) walls_now.push_back(&list);
+  for (LargeList& list : large_lists_) large_now.push_back(&list);
+  lists_from_records(walls_now, walls_in, wall_holder, index_of_arrival);
+  lists_from_records(large_now, large_in, large_holder, index_of_arrival);
 
   // The grid holds this rank's slab and the plane on either side.
   const std::int64_t first = d.first_of(comm.rank()), end = d.end_of(comm.rank());
@@ -478,9 +530,7 @@ ParticleStore Engine::gather_particles() const {
     ByteReader r(part, kSubject);
     while (!r.at_end()) read_grain(r, all);
   }
-  std::vector<std::uint32_t> large(p_.size() - grain_count_);
-  std::iota(large.begin(), large.end(), grain_count_);
-  all.append(p_.subset(large));
+  all.append(p_.subset(large_particle_indices()));
   return all;
 }
 
@@ -521,6 +571,17 @@ std::optional<Engine> Engine::assembled() const {
       w.value(list.overlap[entry]);
     }
   }
+  for (const LargeList& list : large_lists_) {
+    w.value<std::uint64_t>(list.size());
+    for (std::size_t entry = 0; entry < list.size(); ++entry) {
+      w.value(d.global_index[list.grain[entry]]);
+      w.value(list.history[entry]);
+      w.value(list.force[entry]);
+      w.value(list.owner_torque[entry]);
+      w.value(list.grain_torque[entry]);
+      w.value(list.overlap[entry]);
+    }
+  }
   const std::vector<std::string> parts = d.comm->gather(mine);
   if (!d.comm->root()) return std::nullopt;
 
@@ -549,6 +610,11 @@ std::optional<Engine> Engine::assembled() const {
   pairs.row_start.push_back(0);
   std::vector<std::uint32_t> cells;
   whole.wall_lists_.resize(walls_.size());
+  whole.large_lists_.resize(large_lists_.size());
+  for (std::size_t q = 0; q < large_lists_.size(); ++q) {
+    whole.large_lists_[q].built_at = large_lists_[q].built_at;
+    whole.large_lists_[q].grain_drift_at_build = large_lists_[q].grain_drift_at_build;
+  }
   for (const std::string& part : parts) {
     ByteReader r(part, kSubject);
     const auto owned = r.value<std::uint64_t>();
@@ -577,11 +643,22 @@ std::optional<Engine> Engine::assembled() const {
         list.overlap.push_back(r.value<double>());
       }
     }
+    for (LargeList& list : whole.large_lists_) {
+      const auto entries = r.value<std::uint64_t>();
+      for (std::uint64_t e = 0; e < entries; ++e) {
+        list.grain.push_back(static_cast<std::uint32_t>(r.value<std::uint64_t>()));
+        list.history.push_back(r.value<ContactHistory>());
+        list.force.push_back(r.value<Vec3>());
+        list.owner_torque.push_back(r.value<Vec3>());
+        list.grain_torque.push_back(r.value<Vec3>());
+        list.overlap.push_back(r.value<double>());
+      }
+    }
   }
   whole.grain_count_ = static_cast<std::uint32_t>(whole.p_.size());
-  std::vector<std::uint32_t> large(p_.size() - grain_count_);
-  std::iota(large.begin(), large.end(), grain_count_);
-  whole.p_.append(p_.subset(large));
+  for (std::size_t q = 0; q < whole.large_lists_.size(); ++q)
+    whole.large_lists_[q].owner = whole.grain_count_ + static_cast<std::uint32_t>(q);
+  whole.p_.append(p_.subset(large_particle_indices()));
   pairs.owner.resize(pairs.partner.size());
   pairs.set_owners(0, whole.grain_count_);
   whole.stats_.pairs = pairs.size();

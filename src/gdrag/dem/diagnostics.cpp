@@ -83,6 +83,8 @@ std::size_t Engine::contact_count() const {
       for (std::size_t entry = 0; entry < list.size(); ++entry)
         count += list.overlap[entry] > 0 && list.grain[entry] >= d.owned_begin &&
                  list.grain[entry] < d.owned_end;
+    for (const LargeList& list : large_lists_)  // these hold owned grains only
+      for (double overlap : list.overlap) count += overlap > 0;
     return d.comm->sum(count);
   }
   std::size_t count = large_extra_history_.size();
@@ -128,10 +130,13 @@ Engine::EnergyTerms Engine::energy_terms(std::uint32_t begin, std::uint32_t end,
       for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k)
         pair_spring(i, pairs_.partner[k], ContactHistory{pairs_.shear[k], Vec3::Zero()},
                     terms.pairs);
+    terms.large.resize(large_lists_.size());
     if (large)
-      for (const LargeList& list : large_lists_)
+      for (std::size_t q = 0; q < large_lists_.size(); ++q) {
+        const LargeList& list = large_lists_[q];
         for (std::size_t entry = 0; entry < list.size(); ++entry)
-          pair_spring(list.owner, list.grain[entry], list.history[entry], terms.large);
+          pair_spring(list.owner, list.grain[entry], list.history[entry], terms.large[q]);
+      }
     for (std::size_t w = 0; w < walls_.size(); ++w)
       for (std::size_t entry = 0; entry < wall_lists_[w].size(); ++entry) {
         const std::uint32_t k = wall_lists_[w].grain[entry];
@@ -154,29 +159,33 @@ EnergyReport Engine::EnergyTerms::sum() const {
     report.rotational += particles[t + 1];
     report.gravitational += particles[t + 2];
   }
-  for (const std::vector<double>* springs : {&pairs, &large})
-    for (double e : *springs) report.elastic += e;
-  for (const std::vector<double>& wall : walls)
-    for (double e : wall) report.elastic += e;
+  for (double e : pairs) report.elastic += e;
+  for (const std::vector<std::vector<double>>* lists : {&large, &walls})
+    for (const std::vector<double>& list : *lists)
+      for (double e : list) report.elastic += e;
   return report;
 }
 
 EnergyReport Engine::energy() const {
   if (!distributed()) return energy_terms(0, grain_count_, true).sum();
   // Spread over ranks: every rank's terms go to rank 0, which lays each kind end to end in rank
-  // order (the global order) and adds them as one process does; a large particle's come last.
+  // order (the global order) and adds them as one process does; a large particle's own come
+  // after every grain's. A large particle's list holds the grains its rank owns.
   const Decomposition& d = decomposition_;
-  const EnergyTerms mine = energy_terms(d.owned_begin, d.owned_end, false);
+  EnergyTerms mine = energy_terms(d.owned_begin, d.owned_end, false);
+  mine.large = energy_terms(0, 0, true).large;
   std::string bytes;
   ByteWriter w(bytes);
   w.vector(mine.particles);
   w.vector(mine.pairs);
+  for (const std::vector<double>& list : mine.large) w.vector(list);
   for (const std::vector<double>& wall : mine.walls) w.vector(wall);
   const std::vector<std::string> parts = d.comm->gather(bytes);
   EnergyReport report;
   if (d.comm->root()) {
     EnergyTerms all;
     all.walls.resize(walls_.size());
+    all.large.resize(large_lists_.size());
     auto extend = [](std::vector<double>& to, const std::vector<double>& more) {
       to.insert(to.end(), more.begin(), more.end());
     };
@@ -185,11 +194,10 @@ EnergyReport Engine::energy() const {
       constexpr std::uint64_t kMost = std::uint64_t{1} << 34;
       extend(all.particles, r.vector<double>(kMost));
       extend(all.pairs, r.vector<double>(kMost));
+      for (std::vector<double>& list : all.large) extend(list, r.vector<double>(kMost));
       for (std::vector<double>& wall : all.walls) extend(wall, r.vector<double>(kMost));
     }
-    const EnergyTerms large = energy_terms(0, 0, true);
-    extend(all.particles, large.particles);
-    all.large = large.large;
+    extend(all.particles, energy_terms(0, 0, true).particles);
     report = all.sum();
   }
   std::string result(reinterpret_cast<const char*>(&report), sizeof report);

@@ -59,6 +59,12 @@ std::optional<MaterialId> Engine::shared_grain_material() const {
   return p_.material[0];
 }
 
+std::vector<std::uint32_t> Engine::large_particle_indices() const {
+  std::vector<std::uint32_t> large(p_.size() - grain_count_);
+  std::iota(large.begin(), large.end(), grain_count_);
+  return large;
+}
+
 std::size_t Engine::index_of(std::int64_t id) const {
   for (std::size_t k = 0; k < p_.size(); ++k)
     if (p_.id[k] == id) return k;
@@ -154,7 +160,7 @@ void Engine::advance_to_forces(bool close_grains) {
       if (list.stale(p_, large_skin_of(list.owner), bounds_.grain_drift)) {
         ++stats_.large_refreshes;
         list.refresh(grid_, p_, largest_grain_radius_, large_skin_of(list.owner),
-                     bounds_.grain_drift, {});
+                     bounds_.grain_drift, {}, owned_begin(), owned_end());
       }
     // Moving grains wake resting ones between rebuilds: share the work anew now and then.
     constexpr std::uint64_t kBalanceInterval = 16;
@@ -217,6 +223,7 @@ void Engine::rebuild() {
   }
   // `order` is now old_of_new: the index each particle had before this rebuild.
   bounds_.start(p_.position, grain_count_);
+  if (distributed()) find_owned_and_neighbors();  // which grains are this rank's now
   // The last list becomes the old one; the one before lends its buffers to the new list.
   std::swap(pairs_, spare_pairs_);
   build_grain_pairs(pairs_, grid_, p_.position, p_.radius, grain_count_, settings_.skin,
@@ -229,10 +236,9 @@ void Engine::rebuild() {
   for (LargeList& list : large_lists_) {
     ++stats_.large_refreshes;
     list.refresh(grid_, p_, largest_grain_radius_, large_skin_of(list.owner), bounds_.grain_drift,
-                 order);
+                 order, owned_begin(), owned_end());
   }
   stats_.pairs = pairs_.size();
-  if (distributed()) find_owned_and_neighbors();
   blocks_.split(pairs_, grain_count_);
   lay_out_activity();
   balance_threads();

@@ -113,7 +113,8 @@ class Engine {
   // Spreads the grains over the ranks of `comm` (slabs of the cell grid, decomposition.hpp),
   // with the bits of one process. Every rank calls it on the same engine: one just constructed
   // (spread at its first step) or one loaded from a checkpoint, on any number of ranks (split
-  // as its last rebuild left it). Not yet for large particles or adaptive activity.
+  // as its last rebuild left it). Large particles are on every rank. Not yet for adaptive
+  // activity.
   void distribute(const parallel::Communicator& comm);
   bool distributed() const { return decomposition_.active(); }
   // The grains this rank owns are [owned_begin(), owned_end()); the others here are ghosts
@@ -237,8 +238,8 @@ class Engine {
   // energy()'s terms, each kind in the order one process adds it (diagnostics.cpp).
   struct EnergyTerms {
     std::vector<double> particles;  // translational, rotational, gravitational of each
-    std::vector<double> pairs, large;
-    std::vector<std::vector<double>> walls;
+    std::vector<double> pairs;
+    std::vector<std::vector<double>> large, walls;  // by large particle, by wall
     EnergyReport sum() const;
   };
   EnergyTerms energy_terms(std::uint32_t begin, std::uint32_t end, bool large) const;
@@ -304,6 +305,9 @@ class Engine {
   void large_grain_forces(const Model& model, bool advance_springs, double& steepest);
   template <class Model, RollingModel kRolling>
   void large_extra_forces(const Model& model, bool advance_springs);
+  void add_spread_contacts(const LargeList& list);
+  // The large particles' indices, [grain_count(), particles().size()).
+  std::vector<std::uint32_t> large_particle_indices() const;
 
   ParticleStore p_;
   std::vector<Wall> walls_;

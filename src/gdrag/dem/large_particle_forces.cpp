@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gdrag/core/bytes.hpp"
 #include "gdrag/dem/contact_geometry.hpp"
 #include "gdrag/dem/contact_models.hpp"
 #include "gdrag/dem/engine.hpp"
@@ -50,12 +51,37 @@ void Engine::large_grain_forces(const Model& model, bool advance_springs, double
     for (std::int64_t entry = 0; entry < count; ++entry) {
       if (list.overlap[entry] <= 0) continue;
       const std::uint32_t j = list.grain[entry];
-      p_.force[o] += list.force[entry];
-      p_.torque[o] += list.owner_torque[entry];
+      if (!distributed()) {
+        p_.force[o] += list.force[entry];
+        p_.torque[o] += list.owner_torque[entry];
+      }
       p_.force[j] -= list.force[entry];
       p_.torque[j] += list.grain_torque[entry];
       activity_.touched[j] = 1;
       steepest = std::max(steepest, acceleration_squared(j));
+    }
+    if (distributed()) add_spread_contacts(list);
+  }
+}
+
+// Spread over ranks, each rank's list holds the grains it owns: every rank adds the contacts of
+// all of them to the large particle in rank order, the list order of one process.
+void Engine::add_spread_contacts(const LargeList& list) {
+  std::string mine;
+  ByteWriter w(mine);
+  for (std::size_t entry = 0; entry < list.size(); ++entry)
+    if (list.overlap[entry] > 0) {
+      w.value(list.force[entry]);
+      w.value(list.owner_torque[entry]);
+    }
+  std::vector<std::string> all;
+  decomposition_.timed([&] { all = decomposition_.comm->all_gather(mine); });
+  const std::uint32_t o = list.owner;
+  for (const std::string& part : all) {
+    ByteReader r(part, "the large-particle contacts of a rank");
+    while (!r.at_end()) {
+      p_.force[o] += r.value<Vec3>();
+      p_.torque[o] += r.value<Vec3>();
     }
   }
 }

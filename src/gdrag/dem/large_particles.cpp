@@ -6,12 +6,14 @@ namespace gdrag::dem {
 
 void LargeList::refresh(const CellGrid& grid, const ParticleStore& p, double largest_grain_radius,
                         double skin, double grain_drift,
-                        const std::vector<std::uint32_t>& old_of_new) {
+                        const std::vector<std::uint32_t>& old_of_new, std::uint32_t first,
+                        std::uint32_t end) {
   const Vec3 x = p.position[owner];
   const double radius = p.radius[owner];
   std::vector<std::uint32_t> near;
   grid.for_each_grain_near(x, radius + largest_grain_radius + skin + grain_drift,
                            [&](std::uint32_t j) {
+                             if (j < first || j >= end) return;
                              const double cutoff = radius + p.radius[j] + skin;
                              if ((x - p.position[j]).squaredNorm() < cutoff * cutoff)
                                near.push_back(j);

@@ -37,8 +37,10 @@ struct LargeList : ContactList {
   // Makes the list anew from the grid (grains have moved up to grain_drift since they were
   // binned: the search widens by that much); old_of_new gives a grain's index in the list
   // before (empty: unchanged).
+  // Spread over ranks, only the grains [first, end) (those the rank owns) join the list.
   void refresh(const CellGrid& grid, const ParticleStore& p, double largest_grain_radius,
-               double skin, double grain_drift, const std::vector<std::uint32_t>& old_of_new);
+               double skin, double grain_drift, const std::vector<std::uint32_t>& old_of_new,
+               std::uint32_t first = 0, std::uint32_t end = kNotFound);
 
   void save(ByteWriter& out) const;
   // Reads what save() wrote; checks it against the numbers of particles and grains.

@@ -167,6 +167,23 @@ std::vector<std::string> Communicator::gather(const std::string& mine) const {
   return parts;
 }
 
+std::vector<std::string> Communicator::all_gather(const std::string& mine) const {
+  if (!distributed()) return {mine};
+  const int n = size_;
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(n), offsets(n + 1, 0);
+  check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+        "an all-gather of sizes");
+  for (int r = 0; r < n; ++r) offsets[r + 1] = offsets[r] + counts[r];
+  std::string all(static_cast<std::size_t>(offsets[n]), '\0');
+  check(MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), offsets.data(),
+                       MPI_BYTE, MPI_COMM_WORLD),
+        "an all-gather");
+  std::vector<std::string> parts;
+  for (int r = 0; r < n; ++r) parts.push_back(all.substr(offsets[r], counts[r]));
+  return parts;
+}
+
 std::string Communicator::broadcast(std::string bytes) const {
   if (!distributed()) return bytes;
   std::uint64_t size = bytes.size();

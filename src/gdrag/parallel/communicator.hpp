@@ -44,6 +44,8 @@ class Communicator {
                  std::span<const std::span<double>> receive) const;
   // At rank 0: every rank's bytes, in rank order; elsewhere: empty.
   std::vector<std::string> gather(const std::string& mine) const;
+  // Every rank's bytes, in rank order, on every rank.
+  std::vector<std::string> all_gather(const std::string& mine) const;
   // Rank 0's bytes, on every rank.
   std::string broadcast(std::string bytes) const;
   void barrier() const;
