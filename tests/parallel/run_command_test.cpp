@@ -163,7 +163,8 @@ TEST(SpreadRun, ARankKilledMidRunEndsTheRunWithoutAHang) {
 }
 
 TEST(SpreadRun, ACommandThatDoesNotSpreadRefusesToStartOnSeveralRanks) {
-  test::TempDir dir;
+  const auto alone = test::run_gdrag("version");
+  EXPECT_THAT(alone.output, HasSubstr("MPI: built in"));
   const auto run = test::run_shell(mpiexec(2, "version"));
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_EQ(occurrences(run.output, "gdrag version runs as one process, not on 2 ranks"), 1u)

@@ -2,6 +2,7 @@
 
 #include "gdrag/cli/cli_support.hpp"
 #include "gdrag/core/version.hpp"
+#include "gdrag/parallel/communicator.hpp"
 
 namespace gdrag::cli {
 
@@ -13,6 +14,11 @@ void add_version_command(CLI::App& app) {
     fmt::print("OpenMP: {}\n", _OPENMP);
 #endif
     fmt::print("Python module: {}\n", kPythonModule);
+    fmt::print("MPI: {}\n", parallel::built_with_mpi()
+                                ? "built in (`mpirun -np N gdrag run|bench ...` spreads a plain "
+                                  "run over N ranks, docs/parallel.md)"
+                                : "not built (apt install libopenmpi-dev openmpi-bin, then "
+                                  "configure again)");
   });
 }
 
