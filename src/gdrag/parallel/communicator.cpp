@@ -221,6 +221,9 @@ void Communicator::swap_with(std::span<const int> peers, std::span<const std::sp
 std::vector<std::string> Communicator::gather(const std::string& mine) const {
   return {mine};
 }
+std::vector<std::string> Communicator::all_gather(const std::string& mine) const {
+  return {mine};
+}
 std::string Communicator::broadcast(std::string bytes) const {
   return bytes;
 }
