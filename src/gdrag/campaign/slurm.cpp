@@ -291,8 +291,9 @@ SubmissionReport submit_to_slurm(const CampaignPlan& plan, const SlurmOptions& o
           tool);
   if (options.ranks != 1)
     fail(
-        "campaign --scheduler slurm: --ranks {}: gdrag runs on one MPI rank for now; give "
-        "--threads for the cores of each job",
+        "campaign --scheduler slurm: --ranks {}: impacts and bed preparations run on one MPI "
+        "rank for now (plain runs spread, docs/parallel.md); give --threads for the cores of "
+        "each job",
         options.ranks);
   for (const BedJob& bed : plan.beds) check_settings(bed.dir / "bed.json", bed.settings);
   for (const RunJob& run : plan.runs) check_settings(run.dir / "run.json", run.labels);
