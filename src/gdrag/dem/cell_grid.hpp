@@ -3,6 +3,7 @@
 // the largest grain's diameter plus the skin, so that a grain's partners within reach lie in
 // its own cell and the 26 around it. The grains are binned at each rebuild by a stable counting
 // sort (reproducible), and the axis with most cells varies slowest (see bin()).
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -33,6 +34,12 @@ class CellGrid {
   std::int64_t planes() const { return planes_; }
   std::int64_t plane_of(const Vec3& x) const;
   std::int64_t first_plane() const { return first_plane_; }
+  // The first grain binned in a plane of the whole grid or after it (the grains are sorted): 0
+  // before the planes held here, all of them past them.
+  std::uint32_t first_grain_of_plane(std::int64_t plane) const {
+    const std::int64_t z = std::clamp<std::int64_t>(plane - first_plane_, 0, count_[2]);
+    return z == count_[2] ? cell_start_.back() : cell_start_[z * count_[0] * count_[1]];
+  }
   // Grains in each cell of the planes [first, end) held here (fastest axis first).
   std::vector<std::uint32_t> grains_per_cell(std::int64_t first, std::int64_t end) const;
   // The whole grid, sorted, from the grains in every cell of it: what one process holds.

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 #include <unordered_map>
 
 #include "gdrag/core/bytes.hpp"
@@ -94,44 +95,86 @@ void lists_from_records(const std::vector<ContactList*>& lists,
   }
 }
 
-// The first grain in [begin, end) whose plane is `plane` or later (the grains are in plane
-// order).
-std::uint32_t first_in_plane(const CellGrid& grid, const std::vector<Vec3>& position,
-                             std::uint32_t begin, std::uint32_t end, std::int64_t plane) {
-  std::uint32_t k = begin;
-  while (k < end && grid.plane_of(position[k]) < plane) ++k;
-  return k;
-}
-
 // A grain's whole state, as it travels between ranks.
 void write_grain(ByteWriter& w, const ParticleStore& p, std::uint32_t k) {
-  w.value(p.position[k]);
-  w.value(p.velocity[k]);
-  w.value(p.angular_velocity[k]);
-  w.value(p.force[k]);
-  w.value(p.torque[k]);
-  w.value(p.radius[k]);
-  w.value(p.mass[k]);
-  w.value(p.inv_mass[k]);
-  w.value(p.inv_inertia[k]);
-  w.value(p.material[k]);
-  w.value(p.id[k]);
-  w.value(p.orientation[k]);
+  ParticleStore::for_each_array([&](const auto& values) { w.value(values[k]); }, p);
 }
 
 void read_grain(ByteReader& r, ParticleStore& p) {
-  p.position.push_back(r.value<Vec3>());
-  p.velocity.push_back(r.value<Vec3>());
-  p.angular_velocity.push_back(r.value<Vec3>());
-  p.force.push_back(r.value<Vec3>());
-  p.torque.push_back(r.value<Vec3>());
-  p.radius.push_back(r.value<double>());
-  p.mass.push_back(r.value<double>());
-  p.inv_mass.push_back(r.value<double>());
-  p.inv_inertia.push_back(r.value<double>());
-  p.material.push_back(r.value<MaterialId>());
-  p.id.push_back(r.value<std::int64_t>());
-  p.orientation.push_back(r.value<Quat>());
+  ParticleStore::for_each_array(
+      [&](auto& values) {
+        values.push_back(r.value<typename std::decay_t<decltype(values)>::value_type>());
+      },
+      p);
+}
+
+// A wall's or a large particle's list entries: copied, as they travel.
+void copy_entry(ContactList& to, const ContactList& from, std::size_t entry, std::uint32_t grain) {
+  to.grain.push_back(grain);
+  to.history.push_back(from.history[entry]);
+  to.force.push_back(from.force[entry]);
+  to.overlap.push_back(from.overlap[entry]);
+}
+void copy_entry(LargeList& to, const LargeList& from, std::size_t entry, std::uint32_t grain) {
+  copy_entry(static_cast<ContactList&>(to), from, entry, grain);
+  to.owner_torque.push_back(from.owner_torque[entry]);
+  to.grain_torque.push_back(from.grain_torque[entry]);
+}
+void write_entry(ByteWriter& w, const ContactList& list, std::size_t entry) {
+  w.value(list.history[entry]);
+  w.value(list.force[entry]);
+  w.value(list.overlap[entry]);
+}
+void write_entry(ByteWriter& w, const LargeList& list, std::size_t entry) {
+  write_entry(w, static_cast<const ContactList&>(list), entry);
+  w.value(list.owner_torque[entry]);
+  w.value(list.grain_torque[entry]);
+}
+void read_entry(ByteReader& r, ContactList& list, std::uint32_t grain) {
+  list.grain.push_back(grain);
+  list.history.push_back(r.value<ContactHistory>());
+  list.force.push_back(r.value<Vec3>());
+  list.overlap.push_back(r.value<double>());
+}
+void read_entry(ByteReader& r, LargeList& list, std::uint32_t grain) {
+  read_entry(r, static_cast<ContactList&>(list), grain);
+  list.owner_torque.push_back(r.value<Vec3>());
+  list.grain_torque.push_back(r.value<Vec3>());
+}
+
+// The entries of the grains [first, end) alone, their grains counted from `base`.
+template <class List>
+void keep_entries(List& list, std::uint32_t first, std::uint32_t end, std::uint32_t base) {
+  List kept;
+  for (std::size_t entry = 0; entry < list.size(); ++entry)
+    if (list.grain[entry] >= first && list.grain[entry] < end)
+      copy_entry(kept, list, entry, list.grain[entry] - base);
+  std::swap(static_cast<ContactList&>(list), static_cast<ContactList&>(kept));
+  if constexpr (std::is_same_v<List, LargeList>) {
+    list.owner_torque = std::move(kept.owner_torque);
+    list.grain_torque = std::move(kept.grain_torque);
+  }
+}
+
+// The entries of the grains this rank owns, by their global index; read back in rank order
+// they are one process's list.
+template <class List>
+void write_owned_entries(ByteWriter& w, const List& list, const Decomposition& d) {
+  std::uint64_t entries = 0;
+  for (std::uint32_t g : list.grain) entries += g >= d.owned_begin && g < d.owned_end;
+  w.value(entries);
+  for (std::size_t entry = 0; entry < list.size(); ++entry) {
+    const std::uint32_t g = list.grain[entry];
+    if (g < d.owned_begin || g >= d.owned_end) continue;
+    w.value(d.global_index[g]);
+    write_entry(w, list, entry);
+  }
+}
+template <class List>
+void read_entries(ByteReader& r, List& list) {
+  const auto entries = r.value<std::uint64_t>();
+  for (std::uint64_t e = 0; e < entries; ++e)
+    read_entry(r, list, static_cast<std::uint32_t>(r.value<std::uint64_t>()));
 }
 
 }  // namespace
@@ -177,10 +220,7 @@ void Engine::keep_own_slab() {
   Decomposition& d = decomposition_;
   const int rank = d.comm->rank();
   const std::int64_t planes = grid_.planes();
-  const std::int64_t layer = grid_.count(0) * grid_.count(1);
-  auto plane_start = [&](std::int64_t z) {
-    return z >= planes ? grain_count_ : grid_.start(z * layer);
-  };
+  auto plane_start = [&](std::int64_t z) { return grid_.first_grain_of_plane(z); };
   std::vector<std::uint64_t> per_plane(planes);
   for (std::int64_t z = 0; z < planes; ++z) per_plane[z] = plane_start(z + 1) - plane_start(z);
   d.first_plane = cut_planes(per_plane, d.comm->size());
@@ -217,36 +257,13 @@ void Engine::keep_own_slab() {
   own.set_owners(0, g1 - g0);
   pairs_ = std::move(own);
   spare_pairs_ = GrainPairList{};
-  for (ContactList& list : wall_lists_) {
-    ContactList own_list;
-    for (std::size_t entry = 0; entry < list.size(); ++entry)
-      if (list.grain[entry] >= g0 && list.grain[entry] < g1) {
-        own_list.grain.push_back(list.grain[entry] - g0);
-        own_list.history.push_back(list.history[entry]);
-        own_list.force.push_back(list.force[entry]);
-        own_list.overlap.push_back(list.overlap[entry]);
-      }
-    list = std::move(own_list);
-  }
+  for (ContactList& list : wall_lists_) keep_entries(list, g0, g1, g0);
   // A large particle's list holds the grains this rank owns.
   const std::uint32_t owned_first = lo < hi ? plane_start(lo) : g0;
   const std::uint32_t owned_end = lo < hi ? plane_start(hi) : g0;
   for (std::size_t q = 0; q < large_lists_.size(); ++q) {
-    LargeList& list = large_lists_[q];
-    LargeList own_list;
-    own_list.owner = (g1 - g0) + static_cast<std::uint32_t>(q);
-    own_list.built_at = list.built_at;
-    own_list.grain_drift_at_build = list.grain_drift_at_build;
-    for (std::size_t entry = 0; entry < list.size(); ++entry)
-      if (list.grain[entry] >= owned_first && list.grain[entry] < owned_end) {
-        own_list.grain.push_back(list.grain[entry] - g0);
-        own_list.history.push_back(list.history[entry]);
-        own_list.force.push_back(list.force[entry]);
-        own_list.owner_torque.push_back(list.owner_torque[entry]);
-        own_list.grain_torque.push_back(list.grain_torque[entry]);
-        own_list.overlap.push_back(list.overlap[entry]);
-      }
-    list = std::move(own_list);
+    keep_entries(large_lists_[q], owned_first, owned_end, g0);
+    large_lists_[q].owner = (g1 - g0) + static_cast<std::uint32_t>(q);
   }
   grid_ = grid_.planes_between(first, end);
   grain_count_ = g1 - g0;
@@ -326,8 +343,8 @@ void Engine::migrate_grains() {
   }
   for (int r = 0; r < ranks; ++r)
     if (r != comm.rank() && !outgoing[r].empty()) {
-      d.bytes_sent += outgoing[r].size();
-      ++d.messages_sent;
+      d.traffic.bytes_sent += outgoing[r].size();
+      ++d.traffic.messages_sent;
     }
   std::vector<std::string> incoming;
   d.timed([&] { incoming = comm.exchange(outgoing); });
@@ -412,10 +429,10 @@ void Engine::find_owned_and_neighbors() {
   Decomposition& d = decomposition_;
   const parallel::Communicator& comm = *d.comm;
   const std::int64_t first = d.first_of(comm.rank()), end = d.end_of(comm.rank());
-  // The planes the grains were binned in: at their positions of the last rebuild.
-  const std::vector<Vec3>& x = bounds_.position_at_build;
-  d.owned_begin = first_in_plane(grid_, x, 0, grain_count_, first);
-  d.owned_end = first_in_plane(grid_, x, d.owned_begin, grain_count_, end);
+  // The planes as the last rebuild binned the grains.
+  auto plane_start = [&](std::int64_t z) { return grid_.first_grain_of_plane(z); };
+  d.owned_begin = first < end ? plane_start(first) : 0;
+  d.owned_end = first < end ? plane_start(end) : 0;
   d.global_offset = comm.exclusive_sum(d.owned_end - d.owned_begin);
   d.global_index.assign(grain_count_, 0);
   for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k)
@@ -425,7 +442,7 @@ void Engine::find_owned_and_neighbors() {
     Decomposition::Neighbor below;
     below.rank = d.owner_of(first - 1);
     below.send_begin = d.owned_begin;
-    below.send_end = first_in_plane(grid_, x, d.owned_begin, d.owned_end, first + 1);
+    below.send_end = plane_start(first + 1);
     below.receive_begin = 0;
     below.receive_end = d.owned_begin;
     d.neighbors.push_back(below);
@@ -433,7 +450,7 @@ void Engine::find_owned_and_neighbors() {
   if (first < end && end < grid_.planes()) {
     Decomposition::Neighbor above;
     above.rank = d.owner_of(end);
-    above.send_begin = first_in_plane(grid_, x, d.owned_begin, d.owned_end, end - 1);
+    above.send_begin = plane_start(end - 1);
     above.send_end = d.owned_end;
     above.receive_begin = d.owned_end;
     above.receive_end = grain_count_;
@@ -475,30 +492,27 @@ void Engine::update_ghosts() {
   Decomposition& d = decomposition_;
   constexpr std::size_t kDoubles = 9;
   std::vector<int> peers;
-  thread_local std::vector<std::vector<double>> sent, received;
-  sent.resize(d.neighbors.size());
-  received.resize(d.neighbors.size());
-  for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
-    const Decomposition::Neighbor& nb = d.neighbors[i];
+  std::vector<std::span<const double>> send_views;
+  std::vector<std::span<double>> receive_views;
+  for (Decomposition::Neighbor& nb : d.neighbors) {
     peers.push_back(nb.rank);
-    sent[i].resize(kDoubles * (nb.send_end - nb.send_begin));
-    double* out = sent[i].data();
+    nb.sent.resize(kDoubles * (nb.send_end - nb.send_begin));
+    double* out = nb.sent.data();
     for (std::uint32_t k = nb.send_begin; k < nb.send_end; ++k)
       for (const Vec3* v : {&p_.position[k], &p_.velocity[k], &p_.angular_velocity[k]}) {
         *out++ = v->x();
         *out++ = v->y();
         *out++ = v->z();
       }
-    received[i].resize(kDoubles * (nb.receive_end - nb.receive_begin));
-    d.bytes_sent += sent[i].size() * sizeof(double);
-    ++d.messages_sent;
+    nb.received.resize(kDoubles * (nb.receive_end - nb.receive_begin));
+    send_views.emplace_back(nb.sent);
+    receive_views.emplace_back(nb.received);
+    d.traffic.bytes_sent += nb.sent.size() * sizeof(double);
+    ++d.traffic.messages_sent;
   }
-  std::vector<std::span<const double>> send_views(sent.begin(), sent.end());
-  std::vector<std::span<double>> receive_views(received.begin(), received.end());
   d.timed([&] { d.comm->swap_with(peers, send_views, receive_views); });
-  for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
-    const Decomposition::Neighbor& nb = d.neighbors[i];
-    const double* in = received[i].data();
+  for (const Decomposition::Neighbor& nb : d.neighbors) {
+    const double* in = nb.received.data();
     for (std::uint32_t k = nb.receive_begin; k < nb.receive_end; ++k) {
       for (Vec3* v : {&p_.position[k], &p_.velocity[k], &p_.angular_velocity[k]}) {
         *v = Vec3(in[0], in[1], in[2]);
@@ -558,30 +572,8 @@ std::optional<Engine> Engine::assembled() const {
   w.vector(d.first_of(rank) < d.end_of(rank)
                ? grid_.grains_per_cell(d.first_of(rank), d.end_of(rank))
                : std::vector<std::uint32_t>{});
-  for (const ContactList& list : wall_lists_) {
-    std::uint64_t entries = 0;
-    for (std::uint32_t g : list.grain) entries += g >= d.owned_begin && g < d.owned_end;
-    w.value(entries);
-    for (std::size_t entry = 0; entry < list.size(); ++entry) {
-      const std::uint32_t g = list.grain[entry];
-      if (g < d.owned_begin || g >= d.owned_end) continue;
-      w.value(d.global_index[g]);
-      w.value(list.history[entry]);
-      w.value(list.force[entry]);
-      w.value(list.overlap[entry]);
-    }
-  }
-  for (const LargeList& list : large_lists_) {
-    w.value<std::uint64_t>(list.size());
-    for (std::size_t entry = 0; entry < list.size(); ++entry) {
-      w.value(d.global_index[list.grain[entry]]);
-      w.value(list.history[entry]);
-      w.value(list.force[entry]);
-      w.value(list.owner_torque[entry]);
-      w.value(list.grain_torque[entry]);
-      w.value(list.overlap[entry]);
-    }
-  }
+  for (const ContactList& list : wall_lists_) write_owned_entries(w, list, d);
+  for (const LargeList& list : large_lists_) write_owned_entries(w, list, d);
   const std::vector<std::string> parts = d.comm->gather(mine);
   if (!d.comm->root()) return std::nullopt;
 
@@ -634,26 +626,8 @@ std::optional<Engine> Engine::assembled() const {
     }
     const std::vector<std::uint32_t> slab_cells = r.vector<std::uint32_t>(std::uint64_t{1} << 34);
     cells.insert(cells.end(), slab_cells.begin(), slab_cells.end());
-    for (ContactList& list : whole.wall_lists_) {
-      const auto entries = r.value<std::uint64_t>();
-      for (std::uint64_t e = 0; e < entries; ++e) {
-        list.grain.push_back(static_cast<std::uint32_t>(r.value<std::uint64_t>()));
-        list.history.push_back(r.value<ContactHistory>());
-        list.force.push_back(r.value<Vec3>());
-        list.overlap.push_back(r.value<double>());
-      }
-    }
-    for (LargeList& list : whole.large_lists_) {
-      const auto entries = r.value<std::uint64_t>();
-      for (std::uint64_t e = 0; e < entries; ++e) {
-        list.grain.push_back(static_cast<std::uint32_t>(r.value<std::uint64_t>()));
-        list.history.push_back(r.value<ContactHistory>());
-        list.force.push_back(r.value<Vec3>());
-        list.owner_torque.push_back(r.value<Vec3>());
-        list.grain_torque.push_back(r.value<Vec3>());
-        list.overlap.push_back(r.value<double>());
-      }
-    }
+    for (ContactList& list : whole.wall_lists_) read_entries(r, list);
+    for (LargeList& list : whole.large_lists_) read_entries(r, list);
   }
   whole.grain_count_ = static_cast<std::uint32_t>(whole.p_.size());
   for (std::size_t q = 0; q < whole.large_lists_.size(); ++q)

@@ -37,17 +37,21 @@ struct Decomposition {
     int rank = 0;
     std::uint32_t send_begin = 0, send_end = 0;
     std::uint32_t receive_begin = 0, receive_end = 0;
+    std::vector<double> sent, received;  // the ghost update's buffers, kept between steps
   };
   std::vector<Neighbor> neighbors;
   // The profile: bytes and messages this rank has sent (ghost updates and migrations) and the
   // wall time it spent in calls that talk to other ranks, waiting for them included.
-  std::uint64_t bytes_sent = 0, messages_sent = 0;
-  double seconds_communicating = 0.0;
+  struct Traffic {
+    std::uint64_t bytes_sent = 0, messages_sent = 0;
+    double seconds_communicating = 0.0;
+  };
+  Traffic traffic;
   template <class Call>
   void timed(Call&& call) {
     const auto start = std::chrono::steady_clock::now();
     call();
-    seconds_communicating +=
+    traffic.seconds_communicating +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 

@@ -48,63 +48,24 @@ void apply(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
 }  // namespace
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  apply(position, order);
-  apply(velocity, order);
-  apply(angular_velocity, order);
-  apply(force, order);
-  apply(torque, order);
-  apply(radius, order);
-  apply(mass, order);
-  apply(inv_mass, order);
-  apply(inv_inertia, order);
-  apply(material, order);
-  apply(id, order);
-  apply(orientation, order);
-}
-
-namespace {
-template <class T>
-std::vector<T> pick(const std::vector<T>& values, const std::vector<std::uint32_t>& order) {
-  std::vector<T> picked(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) picked[k] = values[order[k]];
-  return picked;
-}
-template <class T>
-void extend(std::vector<T>& values, const std::vector<T>& more) {
-  values.insert(values.end(), more.begin(), more.end());
-}
-}  // namespace
-
-void ParticleStore::append(const ParticleStore& other) {
-  extend(position, other.position);
-  extend(velocity, other.velocity);
-  extend(angular_velocity, other.angular_velocity);
-  extend(force, other.force);
-  extend(torque, other.torque);
-  extend(radius, other.radius);
-  extend(mass, other.mass);
-  extend(inv_mass, other.inv_mass);
-  extend(inv_inertia, other.inv_inertia);
-  extend(material, other.material);
-  extend(id, other.id);
-  extend(orientation, other.orientation);
+  for_each_array([&](auto& values) { apply(values, order); }, *this);
 }
 
 ParticleStore ParticleStore::subset(const std::vector<std::uint32_t>& order) const {
   ParticleStore kept;
-  kept.position = pick(position, order);
-  kept.velocity = pick(velocity, order);
-  kept.angular_velocity = pick(angular_velocity, order);
-  kept.force = pick(force, order);
-  kept.torque = pick(torque, order);
-  kept.radius = pick(radius, order);
-  kept.mass = pick(mass, order);
-  kept.inv_mass = pick(inv_mass, order);
-  kept.inv_inertia = pick(inv_inertia, order);
-  kept.material = pick(material, order);
-  kept.id = pick(id, order);
-  kept.orientation = pick(orientation, order);
+  for_each_array(
+      [&](auto& picked, const auto& values) {
+        picked.resize(order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) picked[k] = values[order[k]];
+      },
+      kept, *this);
   return kept;
+}
+
+void ParticleStore::append(const ParticleStore& other) {
+  for_each_array(
+      [](auto& values, const auto& more) { values.insert(values.end(), more.begin(), more.end()); },
+      *this, other);
 }
 
 }  // namespace gdrag::dem

@@ -35,6 +35,25 @@ struct ParticleStore {
   ParticleStore subset(const std::vector<std::uint32_t>& order) const;
   // Appends every particle of `other`, as it is.
   void append(const ParticleStore& other);
+
+  // f(array of `store`, the same array of each of `others`…) for every per-particle array, in
+  // one fixed order: whatever goes over all of a particle's state (reordering, copying,
+  // sending) goes through here, so no array is forgotten.
+  template <class Store, class... Others, class F>
+  static void for_each_array(F&& f, Store& store, Others&... others) {
+    f(store.position, others.position...);
+    f(store.velocity, others.velocity...);
+    f(store.angular_velocity, others.angular_velocity...);
+    f(store.force, others.force...);
+    f(store.torque, others.torque...);
+    f(store.radius, others.radius...);
+    f(store.mass, others.mass...);
+    f(store.inv_mass, others.inv_mass...);
+    f(store.inv_inertia, others.inv_inertia...);
+    f(store.material, others.material...);
+    f(store.id, others.id...);
+    f(store.orientation, others.orientation...);
+  }
 };
 
 }  // namespace gdrag::dem

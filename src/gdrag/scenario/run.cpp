@@ -69,7 +69,7 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
   const std::uint64_t drifts_before = engine.drifts_in_pair_pass();
   const parallel::Communicator& world = parallel::Communicator::world();
   world.barrier();  // spread over ranks, all start the clock together
-  const dem::Decomposition before_run = engine.decomposition();
+  const dem::Decomposition::Traffic before_run = engine.decomposition().traffic;
   const auto start = std::chrono::steady_clock::now();
   engine.run(steps);
   result.wall_time =
@@ -77,12 +77,13 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
   if (engine.distributed()) {
     result.wall_time = world.max(result.wall_time);
     const dem::Decomposition& d = engine.decomposition();
+    const dem::Decomposition::Traffic& after = d.traffic;
     const double n = static_cast<double>(std::max<std::uint64_t>(steps, 1));
     RankProfile mine{d.owned_end - d.owned_begin,
                      engine.grain_count() - (d.owned_end - d.owned_begin),
-                     static_cast<double>(d.bytes_sent - before_run.bytes_sent) / n,
-                     static_cast<double>(d.messages_sent - before_run.messages_sent) / n,
-                     d.seconds_communicating - before_run.seconds_communicating};
+                     static_cast<double>(after.bytes_sent - before_run.bytes_sent) / n,
+                     static_cast<double>(after.messages_sent - before_run.messages_sent) / n,
+                     after.seconds_communicating - before_run.seconds_communicating};
     const std::string bytes(reinterpret_cast<const char*>(&mine), sizeof mine);
     for (const std::string& part : world.gather(bytes)) {
       RankProfile& rank = result.profile.emplace_back();
