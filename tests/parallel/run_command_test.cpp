@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "gdrag/io/json_file.hpp"
+#include "support/plain_lattice.hpp"
 #include "support/test_support.hpp"
 
 namespace gdrag {
@@ -14,35 +15,13 @@ namespace {
 
 using testing::HasSubstr;
 
-// 12 × 12 × 12 grains falling onto the floor of a square box at 1 g (as the plain resume
-// tests), contacts forming and breaking throughout; a frame every 1500 steps.
+// The lattice falling in its box (support/plain_lattice.hpp) with rolling friction, a frame
+// every 1500 steps.
 std::string plain_config(const std::filesystem::path& packing, double duration,
                          const std::string& output) {
-  std::string csv = "x,y,z,radius,vx,vy,vz\n";
-  int k = 0;
-  for (int i = 0; i < 12; ++i)
-    for (int j = 0; j < 12; ++j)
-      for (int l = 0; l < 12; ++l, ++k)
-        csv += fmt::format("{},{},{},0.0016,{},{},{}\n", -0.0198 + 0.0036 * i, -0.0198 + 0.0036 * j,
-                           0.002 + 0.0036 * l, 0.01 * ((k * 7) % 11 - 5), 0.01 * ((k * 5) % 13 - 6),
-                           -0.02 * ((k * 3) % 7));
-  test::write_text(packing, csv);
-  std::string walls;
-  for (const auto& [point, normal] : {std::pair{"0, 0, 0", "0, 0, 1"},
-                                      {"-0.022, 0, 0", "1, 0, 0"},
-                                      {"0.022, 0, 0", "-1, 0, 0"},
-                                      {"0, -0.022, 0", "0, 1, 0"},
-                                      {"0, 0.022, 0", "0, -1, 0"}})
-    walls +=
-        fmt::format("[[walls]]\ntype = \"plane\"\npoint = [{}]\nnormal = [{}]\nmaterial = \"pp\"\n",
-                    point, normal);
-  return fmt::format(
-      "[simulation]\ndt = 1e-5\nduration = {}\nrolling_model = \"epsd\"\n"
-      "[gravity]\nvector = [0, 0, -9.81]\n"
-      "[[materials]]\nname = \"pp\"\ndensity = 900\nyoungs_modulus = 5e6\npoisson_ratio = 0.3\n"
-      "restitution = 0.4\nfriction = 0.5\nrolling_friction = 0.1\n{}[bed]\nfrom = \"{}\"\n"
-      "material = \"pp\"\n[output]\nparticles_every = 1500\n{}\n",
-      duration, walls, packing.filename().string(), output);
+  return test::plain_lattice_config(
+      packing, fmt::format("duration = {}\nrolling_model = \"epsd\"\n", duration),
+      "rolling_friction = 0.1\n", "particles_every = 1500\n" + output);
 }
 
 // mpiexec as CI runs it: as root, more ranks than cores, one thread each.

@@ -17,6 +17,7 @@
 #include "gdrag/io/json_file.hpp"
 #include "gdrag/scenario/checkpoint.hpp"
 #include "gdrag/scenario/simulation_spec.hpp"
+#include "support/plain_lattice.hpp"
 #include "support/test_support.hpp"
 
 namespace gdrag::scenario {
@@ -24,34 +25,10 @@ namespace {
 
 using testing::HasSubstr;
 
-// 12 × 12 × 12 grains on a lattice 0.2 mm apart, each with its own small velocity, falling
-// onto the floor of a square box at 1 g: contacts form and break throughout. 12,000 steps, a
-// frame every 1200, a checkpoint every 50 ms of wall time: about 1.5 s on two cores.
+// The lattice falling in its box (support/plain_lattice.hpp) for 0.12 s: 12,000 steps, a frame
+// every 1200, a checkpoint every 50 ms of wall time: about 1.5 s on two cores.
 std::string plain_config(const std::filesystem::path& packing, const std::string& output) {
-  std::string csv = "x,y,z,radius,vx,vy,vz\n";
-  int k = 0;
-  for (int i = 0; i < 12; ++i)
-    for (int j = 0; j < 12; ++j)
-      for (int l = 0; l < 12; ++l, ++k)
-        csv += fmt::format("{},{},{},0.0016,{},{},{}\n", -0.0198 + 0.0036 * i, -0.0198 + 0.0036 * j,
-                           0.002 + 0.0036 * l, 0.01 * ((k * 7) % 11 - 5), 0.01 * ((k * 5) % 13 - 6),
-                           -0.02 * ((k * 3) % 7));
-  test::write_text(packing, csv);
-  std::string walls;
-  for (const auto& [point, normal] : {std::pair{"0, 0, 0", "0, 0, 1"},
-                                      {"-0.022, 0, 0", "1, 0, 0"},
-                                      {"0.022, 0, 0", "-1, 0, 0"},
-                                      {"0, -0.022, 0", "0, 1, 0"},
-                                      {"0, 0.022, 0", "0, -1, 0"}})
-    walls +=
-        fmt::format("[[walls]]\ntype = \"plane\"\npoint = [{}]\nnormal = [{}]\nmaterial = \"pp\"\n",
-                    point, normal);
-  return fmt::format(
-      "[simulation]\ndt = 1e-5\nduration = 0.12\n[gravity]\nvector = [0, 0, -9.81]\n"
-      "[[materials]]\nname = \"pp\"\ndensity = 900\nyoungs_modulus = 5e6\npoisson_ratio = 0.3\n"
-      "restitution = 0.4\nfriction = 0.5\n{}[bed]\nfrom = \"{}\"\nmaterial = \"pp\"\n"
-      "[output]\n{}\n",
-      walls, packing.filename().string(), output);
+  return test::plain_lattice_config(packing, "duration = 0.12\n", "", output);
 }
 
 io::Json without_clock(io::Json j) {
