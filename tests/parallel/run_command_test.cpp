@@ -32,22 +32,6 @@ std::string mpiexec(int ranks, const std::string& args) {
       GDRAG_MPIEXEC, ranks, GDRAG_BINARY, args);
 }
 
-io::Json without_clock(io::Json j) {
-  for (const char* key : {"wall_time", "particle_steps_per_second", "threads", "ranks"})
-    j.erase(key);
-  return j;
-}
-
-void expect_same_outputs(const std::filesystem::path& reference, const std::filesystem::path& run) {
-  EXPECT_TRUE(test::read_text(run / "particles.csv") ==
-              test::read_text(reference / "particles.csv"))
-      << "particles.csv differs";
-  EXPECT_EQ(without_clock(io::read_json(run / "summary.json")).dump(1),
-            without_clock(io::read_json(reference / "summary.json")).dump(1));
-  for (const char* name : {"run.gdck", "run.previous.gdck", "particles.csv.partial"})
-    EXPECT_FALSE(std::filesystem::exists(run / name)) << name << " left after the run ended";
-}
-
 std::size_t occurrences(const std::string& text, const std::string& part) {
   std::size_t count = 0;
   for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1))
@@ -77,7 +61,7 @@ TEST(SpreadRun, GivesTheFilesOfOneProcessOnTwoAndThreeRanks) {
     ASSERT_EQ(run.exit_code, 0) << run.output;
     EXPECT_EQ(occurrences(run.output, "gdrag run: 1728 particles"), 1u) << run.output;
     EXPECT_THAT(run.output, HasSubstr(fmt::format("{} ranks × 1 threads", ranks)));
-    expect_same_outputs(plain.reference, out);
+    test::expect_same_plain_outputs(plain.reference, out);
     EXPECT_EQ(io::read_json(out / "summary.json").at("ranks").get<int>(), ranks);
   }
 }
@@ -109,7 +93,7 @@ TEST(SpreadRun, ACheckpointWrittenOnThreeRanksResumesOnOneAndOnTwo) {
         fmt::format("run {} --out {} --threads 1 --resume", plain.config.string(), run.string());
     const auto resumed = ranks == 1 ? test::run_gdrag(args) : test::run_shell(mpiexec(ranks, args));
     ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-    expect_same_outputs(plain.reference, run);
+    test::expect_same_plain_outputs(plain.reference, run);
   }
 }
 

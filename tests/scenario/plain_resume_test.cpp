@@ -31,21 +31,6 @@ std::string plain_config(const std::filesystem::path& packing, const std::string
   return test::plain_lattice_config(packing, "duration = 0.12\n", "", output);
 }
 
-io::Json without_clock(io::Json j) {
-  for (const char* key : {"wall_time", "particle_steps_per_second", "threads"}) j.erase(key);
-  return j;
-}
-
-void expect_same_outputs(const std::filesystem::path& reference, const std::filesystem::path& run) {
-  EXPECT_TRUE(test::read_text(run / "particles.csv") ==
-              test::read_text(reference / "particles.csv"))
-      << "particles.csv differs";
-  EXPECT_EQ(without_clock(io::read_json(run / "summary.json")).dump(1),
-            without_clock(io::read_json(reference / "summary.json")).dump(1));
-  for (const char* name : {"run.gdck", "run.previous.gdck", "particles.csv.partial"})
-    EXPECT_FALSE(std::filesystem::exists(run / name)) << name << " left after the run ended";
-}
-
 struct Plain {
   test::TempDir dir;
   std::filesystem::path config = dir / "plain.toml";
@@ -91,7 +76,7 @@ TEST(PlainResume, AKilledOrStoppedRunResumesToTheSameOutputs) {
     }
     const auto resumed = plain.resume(run);
     ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-    expect_same_outputs(plain.reference, run);
+    test::expect_same_plain_outputs(plain.reference, run);
   }
   // A checkpoint of another config is refused, naming the key; a folder without one says so.
   const auto other = test::run_gdrag(fmt::format("run {} --out {} --resume", plain.config.string(),
@@ -123,7 +108,7 @@ TEST(PlainResume, AFailedWriteNamesItsFileAndTheRunResumesFromTheLastGoodCheckpo
   // With room again, the run goes on from there to the outputs of the run never stopped.
   const auto resumed = plain.resume(run);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  expect_same_outputs(plain.reference, run);
+  test::expect_same_plain_outputs(plain.reference, run);
 }
 
 // Runs `write` in a child process under a file-size limit of `bytes`; the child's exit status

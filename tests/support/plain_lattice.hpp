@@ -7,7 +7,9 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
+#include "gdrag/io/json_file.hpp"
 #include "support/test_support.hpp"
 
 namespace gdrag::test {
@@ -41,6 +43,24 @@ inline std::string plain_lattice_config(const std::filesystem::path& packing,
       "restitution = 0.4\nfriction = 0.5\n{}{}[bed]\nfrom = \"{}\"\nmaterial = \"pp\"\n"
       "[output]\n{}\n",
       simulation, material, walls, packing.filename().string(), output);
+}
+
+// The outputs of a plain run against a reference: particles.csv byte for byte, summary.json but
+// for what the clock and the machine give (wall time, rate, threads, ranks), and no checkpoint or
+// unfinished file left.
+inline void expect_same_plain_outputs(const std::filesystem::path& reference,
+                                      const std::filesystem::path& run) {
+  auto without_clock = [](io::Json j) {
+    for (const char* key : {"wall_time", "particle_steps_per_second", "threads", "ranks"})
+      j.erase(key);
+    return j;
+  };
+  EXPECT_TRUE(read_text(run / "particles.csv") == read_text(reference / "particles.csv"))
+      << "particles.csv differs";
+  EXPECT_EQ(without_clock(io::read_json(run / "summary.json")).dump(1),
+            without_clock(io::read_json(reference / "summary.json")).dump(1));
+  for (const char* name : {"run.gdck", "run.previous.gdck", "particles.csv.partial"})
+    EXPECT_FALSE(std::filesystem::exists(run / name)) << name << " left after the run ended";
 }
 
 }  // namespace gdrag::test
