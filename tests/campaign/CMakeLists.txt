@@ -1,6 +1,6 @@
 gdrag_add_test(campaign
   SOURCES campaign_spec_test.cpp campaign_execution_test.cpp subprocess_runner_test.cpp
-  DEPENDS gdrag_campaign)
+  DEPENDS gdrag_campaign gdrag_parallel)
 # Against a real Slurm: a job stopped by its time limit takes minutes. The fixture starts the
 # one-node cluster of scripts/slurm-local.sh where Slurm is installed and none answers, and
 # stops it after the last of these tests; without Slurm they skip.

@@ -7,8 +7,13 @@
 
 #include <sys/stat.h>
 
+#include <cstdlib>
+
+#include <fmt/format.h>
+
 #include "campaign_files.hpp"
 #include "gdrag/core/error.hpp"
+#include "gdrag/parallel/communicator.hpp"
 
 namespace gdrag::campaign {
 namespace {
@@ -97,6 +102,30 @@ TEST(SubprocessRunner, ResumesAPreparationThatLeftAStageCheckpoint) {
   runner.prepare_bed(bed);
   EXPECT_THAT(test::read_text(bed.dir / "prepare.log"), HasSubstr("settle  40%"));
   EXPECT_THAT(test::read_text(bed.dir / "prepare.log"), HasSubstr("working on prepare"));
+}
+
+// With ranks, each job runs under mpiexec: every rank of it is the job's executable, and
+// the campaign waits for all of them.
+TEST(SubprocessRunner, RunsEachJobOnItsRanksUnderMpiexec) {
+  if (!parallel::built_with_mpi()) GTEST_SKIP() << "built without MPI";
+  // As CI runs it: as root, more ranks than cores.
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
+  test::TempDir dir;
+  const CampaignSpec spec = test_support::write_campaign(dir);
+  const CampaignPlan plan = plan_campaign(spec, 1, 2);
+  std::string script = kFakeGdrag;
+  const std::string mark = "echo \"working on $1\"";
+  script.replace(script.find(mark), mark.size(),
+                 mark + "\ntouch \"$out/rank-$OMPI_COMM_WORLD_RANK-of-$OMPI_COMM_WORLD_SIZE\"");
+  SubprocessRunner runner(write_script(dir, script), 3);
+  runner.run_impact(plan.runs[0]);
+  EXPECT_TRUE(is_finished(plan.runs[0]));
+  for (int rank = 0; rank < 3; ++rank)
+    EXPECT_TRUE(std::filesystem::exists(plan.runs[0].dir / fmt::format("rank-{}-of-3", rank)))
+        << "rank " << rank;
+  EXPECT_THROW(SubprocessRunner(dir / "fake-gdrag", 0), UserError);
 }
 
 TEST(SubprocessRunner, AFailingJobSaysHowAndWhereToLook) {

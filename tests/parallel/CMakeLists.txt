@@ -17,7 +17,7 @@ endforeach()
 
 # The commands under mpiexec, from the outside (each test starts mpiexec itself).
 gdrag_add_test(parallel_commands
-  SOURCES run_command_test.cpp
-  DEPENDS gdrag_io
+  SOURCES run_command_test.cpp impact_command_test.cpp
+  DEPENDS gdrag_scenario
   TIMEOUT 300)
 target_compile_definitions(test_parallel_commands PRIVATE GDRAG_MPIEXEC="${MPIEXEC_EXECUTABLE}")

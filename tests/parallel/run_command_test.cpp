@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "gdrag/io/json_file.hpp"
+#include "support/mpiexec.hpp"
 #include "support/plain_lattice.hpp"
 #include "support/test_support.hpp"
 
@@ -24,20 +25,8 @@ std::string plain_config(const std::filesystem::path& packing, double duration,
       "rolling_friction = 0.1\n", "particles_every = 1500\n" + output);
 }
 
-// mpiexec as CI runs it: as root, more ranks than cores, one thread each.
-std::string mpiexec(int ranks, const std::string& args) {
-  return fmt::format(
-      "env OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-      "OMPI_MCA_rmaps_base_oversubscribe=1 {} -n {} {} {}",
-      GDRAG_MPIEXEC, ranks, GDRAG_BINARY, args);
-}
-
-std::size_t occurrences(const std::string& text, const std::string& part) {
-  std::size_t count = 0;
-  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1))
-    ++count;
-  return count;
-}
+using test::mpiexec;
+using test::occurrences;
 
 struct Plain {
   test::TempDir dir;

@@ -3,7 +3,6 @@
 // snapshots and their series byte for byte, the checkpoints' engine states byte for byte, and
 // summary.json and the checkpoints' scenario state equal but for wall-clock fields.
 #include <csignal>
-#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,6 +10,7 @@
 #include "gdrag/io/json_file.hpp"
 #include "gdrag/scenario/checkpoint.hpp"
 #include "scenario/impact_test_support.hpp"
+#include "support/impact_outputs.hpp"
 
 namespace gdrag::scenario {
 namespace {
@@ -34,48 +34,6 @@ std::string resume_config() {
   s.relax_duration = 0.01;
   s.extra = "\n[output]\nsnapshot_interval = 0.002\ncheckpoint_interval = 0.05\n";
   return test::small_impact_toml(s);
-}
-
-// JSON without what the wall clock and the thread count decide.
-io::Json without_clock(io::Json j) {
-  if (j.is_object()) {
-    for (const char* key : {"wall_time", "particle_steps_per_second", "threads"}) j.erase(key);
-    for (auto& [key, value] : j.items()) value = without_clock(value);
-  } else if (j.is_array()) {
-    for (auto& value : j) value = without_clock(value);
-  }
-  return j;
-}
-
-std::string engine_bytes(const Checkpoint& c) {
-  std::ostringstream out(std::ios::binary);
-  c.engine.save(out);
-  return out.str();
-}
-
-void expect_same_outputs(const std::filesystem::path& reference, const std::filesystem::path& run) {
-  for (const char* name : {"trajectory.csv", "trajectory.json", "impact.pvd"})
-    EXPECT_TRUE(test::read_text(run / name) == test::read_text(reference / name))
-        << name << " differs";
-  std::size_t frames = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(reference / "snapshots")) {
-    const std::string name = entry.path().filename().string();
-    EXPECT_TRUE(test::read_text(run / "snapshots" / name) == test::read_text(entry.path()))
-        << name << " differs";
-    ++frames;
-  }
-  EXPECT_GT(frames, 10u);
-  for (const char* name : {"prepared.gdck", "relaxed.gdck"}) {
-    const Checkpoint a = read_checkpoint(reference / name), b = read_checkpoint(run / name);
-    EXPECT_TRUE(engine_bytes(b) == engine_bytes(a)) << name << ": the engine states differ";
-    EXPECT_EQ(without_clock(b.state).dump(), without_clock(a.state).dump()) << name;
-  }
-  const io::Json a = io::Json::parse(test::read_text(reference / "summary.json"));
-  const io::Json b = io::Json::parse(test::read_text(run / "summary.json"));
-  EXPECT_EQ(without_clock(b).dump(1), without_clock(a).dump(1));
-  for (const char* name : {"impact.gdck", "impact.previous.gdck", "impact.gdck.next", "stage.gdck",
-                           "stage.previous.gdck", "stage.gdck.next"})
-    EXPECT_FALSE(std::filesystem::exists(run / name)) << name << " left after the run ended";
 }
 
 struct Stages {
@@ -142,7 +100,7 @@ TEST(Resume, AKilledOrStoppedRunResumesToTheSameOutputs) {
     const auto resumed = test::run_gdrag(
         fmt::format("run {} --out {} --threads 1 --quiet --resume", config.string(), run.string()));
     ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-    expect_same_outputs(reference, run);
+    test::expect_same_impact_outputs(reference, run, 11);
   }
 }
 

@@ -44,8 +44,10 @@ class FileActions {
 
 }  // namespace
 
-SubprocessRunner::SubprocessRunner(std::filesystem::path executable)
-    : executable_(std::move(executable)) {}
+SubprocessRunner::SubprocessRunner(std::filesystem::path executable, int ranks)
+    : executable_(std::move(executable)), ranks_(ranks) {
+  if (ranks < 1) fail("campaign: --ranks must be at least 1 (got {})", ranks);
+}
 
 void SubprocessRunner::prepare_bed(const BedJob& bed) {
   const std::vector<std::string> arguments = prepare_arguments(bed);
@@ -65,7 +67,9 @@ void SubprocessRunner::execute(const std::vector<std::string>& arguments,
                                const std::filesystem::path& log, const std::string& what,
                                bool append) const {
   io::ensure_directory(log.parent_path());
-  std::vector<std::string> words = {executable_.string()};
+  std::vector<std::string> words;
+  if (ranks_ > 1) words = {"mpiexec", "-n", std::to_string(ranks_)};
+  words.push_back(executable_.string());
   words.insert(words.end(), arguments.begin(), arguments.end());
   std::vector<char*> argv;
   for (std::string& word : words) argv.push_back(word.data());
@@ -77,10 +81,12 @@ void SubprocessRunner::execute(const std::vector<std::string>& arguments,
                                    O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(actions.get(), STDOUT_FILENO, STDERR_FILENO);
   pid_t pid = 0;
+  // posix_spawnp looks mpiexec up on the PATH; the executable's path is whole.
   const int spawned =
-      posix_spawn(&pid, executable_.c_str(), actions.get(), nullptr, argv.data(), environ);
+      posix_spawnp(&pid, words[0].c_str(), actions.get(), nullptr, argv.data(), environ);
   if (spawned != 0)
-    fail("{}: cannot start {}: {}", what, executable_.string(), std::strerror(spawned));
+    fail("{}: cannot start {}: {}{}", what, words[0], std::strerror(spawned),
+         ranks_ > 1 ? " (is Open MPI's mpiexec on the PATH?)" : "");
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) fail("{}: lost track of process {}: {}", what, pid, std::strerror(errno));

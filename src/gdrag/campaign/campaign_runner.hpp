@@ -17,10 +17,12 @@ class CampaignRunner {
   virtual void run_impact(const RunJob& run) = 0;
 };
 
-// Runs `executable ARGUMENTS` with stdout and stderr going to DIR/prepare.log or DIR/run.log.
+// Runs `executable ARGUMENTS` with stdout and stderr going to DIR/prepare.log or DIR/run.log;
+// with ranks > 1, as `mpiexec -n RANKS executable ARGUMENTS` (mpiexec from the PATH: Open MPI's
+// reads a Slurm job's allocation when it runs in one).
 class SubprocessRunner : public CampaignRunner {
  public:
-  explicit SubprocessRunner(std::filesystem::path executable);
+  explicit SubprocessRunner(std::filesystem::path executable, int ranks = 1);
   void prepare_bed(const BedJob& bed) override;
   void run_impact(const RunJob& run) override;
 
@@ -29,6 +31,7 @@ class SubprocessRunner : public CampaignRunner {
   void execute(const std::vector<std::string>& arguments, const std::filesystem::path& log,
                const std::string& what, bool append = false) const;
   std::filesystem::path executable_;
+  int ranks_;
 };
 
 // The running gdrag binary (/proc/self/exe), for the runner and for --list.

@@ -248,6 +248,10 @@ std::string job_command(const CampaignPlan& plan, const SlurmOptions& o, const s
     arguments.push_back(a.string());
   }
   if (!o.summary) arguments.push_back("--no-summary");
+  if (o.ranks > 1) {  // the job's gdrag runs under mpiexec on the job's tasks
+    arguments.push_back("--ranks");
+    arguments.push_back(std::to_string(o.ranks));
+  }
   arguments.push_back("--job");
   // The array's index picks the run; the word stays unquoted for the shell to expand.
   const std::string line = command_line(o.executable, arguments);
@@ -289,12 +293,6 @@ SubmissionReport submit_to_slurm(const CampaignPlan& plan, const SlurmOptions& o
           "campaign --scheduler slurm: {} is not on the PATH: run this on a node of the Slurm "
           "cluster (a login node), or without --scheduler to run here",
           tool);
-  if (options.ranks != 1)
-    fail(
-        "campaign --scheduler slurm: --ranks {}: impacts and bed preparations run on one MPI "
-        "rank for now (plain runs spread, docs/parallel.md); give --threads for the cores of "
-        "each job",
-        options.ranks);
   for (const BedJob& bed : plan.beds) check_settings(bed.dir / "bed.json", bed.settings);
   for (const RunJob& run : plan.runs) check_settings(run.dir / "run.json", run.labels);
   const std::filesystem::path dir = slurm_dir(plan);

@@ -41,7 +41,6 @@ void add_bench_command(CLI::App& app) {
         scenario::BenchResult r;
         double dt = 0.0;
         if (scenario::is_impact_config(document)) {
-          refuse_impacts_over_ranks("bench");
           const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
           document.root().reject_unknown_keys();
           std::optional<std::filesystem::path> from;

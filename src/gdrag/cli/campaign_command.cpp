@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <thread>
 
 #include "gdrag/campaign/campaign_execution.hpp"
 #include "gdrag/campaign/campaign_spec.hpp"
@@ -12,6 +13,7 @@
 #include "gdrag/cli/impact_report.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/json_file.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/impact_spec.hpp"
 
 namespace gdrag::cli {
@@ -118,7 +120,9 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--time", o->time,
                   "Slurm time limit of each job ([D-]HH:MM:SS or minutes; default: from the "
                   "finished jobs, or estimated from the config)");
-  cmd->add_option("--ranks", o->ranks, "MPI ranks (Slurm tasks) of each job (default 1)");
+  cmd->add_option("--ranks", o->ranks,
+                  "MPI ranks of each bed preparation and run (under Slurm: tasks of each job; "
+                  "default 1): each runs as `mpiexec -n RANKS gdrag …`");
   cmd->add_option("--sbatch-arg", o->sbatch_args,
                   "Another #SBATCH option for every job script, e.g. --sbatch-arg=--mem=8G "
                   "(repeatable)");
@@ -128,15 +132,26 @@ void add_campaign_command(CLI::App& app) {
   set_action(*cmd, [o] {
     campaign::CampaignSpec spec = campaign::read_campaign(o->file);
     if (!o->out.empty()) spec.out_dir = std::filesystem::absolute(o->out);
-    campaign::CampaignPlan plan = campaign::plan_campaign(spec, o->jobs.value_or(spec.jobs),
-                                                          o->threads.value_or(spec.threads));
+    const int ranks = o->ranks.value_or(1);
+    if (ranks < 1) fail("campaign: --ranks must be at least 1 (got {})", ranks);
+    if (ranks > 1 && !parallel::built_with_mpi())
+      fail("campaign: --ranks {}: this gdrag is built without MPI (docs/parallel.md)", ranks);
+    // Here, the thread budget is shared by every rank of every job; a scheduler's job (--job)
+    // gets its threads per rank (its tasks' CPUs).
+    int threads = o->threads.value_or(spec.threads);
+    if (o->job.empty() && o->scheduler.empty() && ranks > 1) {
+      const int all = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+      threads = std::max(1, all / ranks);
+    }
+    campaign::CampaignPlan plan =
+        campaign::plan_campaign(spec, o->jobs.value_or(spec.jobs), threads);
     campaign::adopt_archived_runs(plan, {o->archived.begin(), o->archived.end()});
     if (!std::filesystem::is_regular_file(spec.base_config))
       fail("{}: campaign.base: the impact config {} does not exist", o->file,
            spec.base_config.string());
     const std::filesystem::path exe = campaign::current_executable();
     if (!o->job.empty()) {
-      campaign::SubprocessRunner runner(exe);
+      campaign::SubprocessRunner runner(exe, ranks);
       std::optional<analysis::SummaryOptions> summary;
       if (!o->no_summary) summary = spec.summary;
       campaign::execute_job(plan, runner, o->job, summary, std::cout);
@@ -161,7 +176,7 @@ void add_campaign_command(CLI::App& app) {
       slurm.partition = o->partition;
       slurm.account = o->account;
       slurm.threads = o->threads.value_or(plan.threads_per_job);
-      slurm.ranks = o->ranks.value_or(1);
+      slurm.ranks = ranks;
       slurm.sbatch_args = o->sbatch_args;
       slurm.bed_time = o->time.empty() ? estimated_time(plan, true, slurm.threads) : o->time;
       slurm.run_time = o->time.empty() ? estimated_time(plan, false, slurm.threads) : o->time;
@@ -187,7 +202,7 @@ void add_campaign_command(CLI::App& app) {
                    pending.beds_missing, o->file);
       return;
     }
-    campaign::SubprocessRunner runner(exe);
+    campaign::SubprocessRunner runner(exe, ranks);
     std::optional<analysis::SummaryOptions> summary;
     if (!o->no_summary) summary = spec.summary;
     const campaign::CampaignOutcome outcome =

@@ -58,15 +58,6 @@ int guarded(const std::function<void()>& body) {
   }
 }
 
-void refuse_impacts_over_ranks(const char* command) {
-  const parallel::Communicator& world = parallel::Communicator::world();
-  if (world.distributed())
-    fail(
-        "gdrag {}: impacts (a projectile) do not spread over ranks yet; run this config as one "
-        "process (without mpirun), or a plain simulation on {} ranks",
-        command, world.size());
-}
-
 void set_action(CLI::App& command, std::function<void()> body, Ranks ranks) {
   command.callback([body = std::move(body), ranks, name = command.get_name()] {
     const int code = guarded([&] {
@@ -74,7 +65,7 @@ void set_action(CLI::App& command, std::function<void()> body, Ranks ranks) {
       if (ranks == Ranks::one && world.distributed())
         fail(
             "gdrag {} runs as one process, not on {} ranks: start it without mpirun or srun "
-            "(`gdrag run` and `gdrag bench` of a plain simulation spread over ranks)",
+            "(`gdrag run`, `gdrag prepare` and `gdrag bench` spread over ranks)",
             name, world.size());
       body();
     });

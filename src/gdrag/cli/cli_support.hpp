@@ -16,7 +16,5 @@ int guarded(const std::function<void()>& body);
 enum class Ranks { one, many };
 // Sets the command's callback so that it runs `body` through guarded() and exits with its code.
 void set_action(CLI::App& command, std::function<void()> body, Ranks ranks = Ranks::one);
-// Impacts (a projectile, stages) do not spread over ranks yet: refused under mpirun.
-void refuse_impacts_over_ranks(const char* command);
 
 }  // namespace gdrag::cli

@@ -6,6 +6,7 @@
 #include "gdrag/analysis/trajectory_analysis.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/config_override.hpp"
+#include "gdrag/parallel/communicator.hpp"
 
 namespace gdrag::cli {
 namespace {
@@ -51,9 +52,12 @@ void run_impact_and_report(const io::ConfigDocument& document,
   document.root().reject_unknown_keys();
   if (stages == ImpactStages::bed_only) spec.projectile.reset();
   const scenario::ImpactRunResult r = scenario::run_impact(spec, options);
+  if (!parallel::Communicator::world().root()) return;  // rank 0 speaks for the run
   const io::Json& s = r.summary;
   const scenario::BedMetrics& bed = r.bed;
-  fmt::print("gdrag run: {} grains, dt = {:.4g} s, {} threads\n", bed.grains, s["dt"].get<double>(),
+  const int ranks = s["ranks"].get<int>();
+  fmt::print("gdrag run: {} grains, dt = {:.4g} s, {}{} threads\n", bed.grains,
+             s["dt"].get<double>(), ranks > 1 ? fmt::format("{} ranks × ", ranks) : std::string(),
              r.threads);
   for (const scenario::StageReport& stage : r.stages) {
     fmt::print("  {:<7} {:.4g} s simulated in {:.1f} s: {}\n", stage.stage, stage.simulated_time,

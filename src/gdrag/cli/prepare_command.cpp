@@ -28,15 +28,18 @@ void add_prepare_command(CLI::App& app) {
   command->add_flag("--resume", args->resume,
                     "Continue the interrupted preparation in --out from its newest checkpoint "
                     "(same config; the threads may differ)");
-  set_action(*command, [args] {
-    const io::ConfigDocument document = load_config(args->config, args->overrides);
-    if (!scenario::is_impact_config(document))
-      fail("{}: not an impact config (it has no [container], [bed] to prepare or [projectile])",
-           args->config);
-    run_impact_and_report(
-        document, impact_options(args->out_dir, args->threads, "", args->quiet, args->resume),
-        ImpactStages::bed_only);
-  });
+  set_action(
+      *command,
+      [args] {
+        const io::ConfigDocument document = load_config(args->config, args->overrides);
+        if (!scenario::is_impact_config(document))
+          fail("{}: not an impact config (it has no [container], [bed] to prepare or [projectile])",
+               args->config);
+        run_impact_and_report(
+            document, impact_options(args->out_dir, args->threads, "", args->quiet, args->resume),
+            ImpactStages::bed_only);
+      },
+      Ranks::many);
 }
 
 }  // namespace gdrag::cli

@@ -64,7 +64,6 @@ void add_run_command(CLI::App& app) {
       [args] {
         const io::ConfigDocument document = load_config(args->config, args->overrides);
         if (scenario::is_impact_config(document)) {
-          refuse_impacts_over_ranks("run");
           run_impact_and_report(document,
                                 impact_options(args->run.out_dir, args->run.threads, args->from,
                                                args->quiet, args->run.resume),

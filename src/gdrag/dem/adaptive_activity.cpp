@@ -24,6 +24,7 @@ void Engine::set_activity(const ActivitySettings& activity) {
     if (!(activity.quiet_speed > 0))
       fail("adaptive activity needs a quiet speed > 0 (got {} m/s)", activity.quiet_speed);
     if (activity.interval == 0) fail("adaptive activity needs an interval of at least one step");
+    if (distributed()) fail("{}", kAdaptiveOverRanks);
   }
   settings_.activity = activity;
   classified_ = false;

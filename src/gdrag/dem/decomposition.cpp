@@ -181,8 +181,7 @@ void read_entries(ByteReader& r, List& list) {
 
 void Engine::distribute(const parallel::Communicator& comm) {
   if (distributed()) fail("the engine is spread over ranks already");
-  if (settings_.activity.adaptive())
-    fail("adaptive activity over several ranks: not yet; run on one rank or with activity exact");
+  if (settings_.activity.adaptive()) fail("{}", kAdaptiveOverRanks);
   if (!settings_.sort_particles)
     fail("grains spread over ranks are kept in cell order: [neighbors] sort must stay true");
   if (!comm.distributed()) return;  // one rank is one process: nothing to spread
@@ -551,6 +550,12 @@ ParticleStore Engine::gather_particles() const {
 std::optional<Engine> Engine::assembled() const {
   if (!distributed()) throw std::logic_error("assembled() of an engine on one process");
   const Decomposition& d = decomposition_;
+  if (!d.split()) {  // not stepped since it was spread: rank 0 holds it whole
+    if (!d.comm->root()) return std::nullopt;
+    Engine whole = *this;
+    whole.decomposition_ = Decomposition{};
+    return whole;
+  }
   const bool rolling = settings_.rolling == RollingModel::epsd;
   std::string mine;
   ByteWriter w(mine);

@@ -16,8 +16,10 @@
 // exact over ranks.
 #include <chrono>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "gdrag/core/bytes.hpp"
 #include "gdrag/parallel/communicator.hpp"
 
 namespace gdrag::dem {
@@ -56,12 +58,38 @@ struct Decomposition {
   }
 
   bool active() const { return comm != nullptr; }
+  // Whether the grains have been sent to their ranks (by the first rebuild after the spread, or
+  // at once for an engine that had its lists); until then rank 0 holds them all.
+  bool split() const { return !first_plane.empty() && first_plane.back() > 0; }
   int rank() const { return comm->rank(); }
   // The rank that owns a plane (the last of the ranks whose range holds it).
   int owner_of(std::int64_t plane) const;
   std::int64_t first_of(int rank) const { return first_plane[rank]; }
   std::int64_t end_of(int rank) const { return first_plane[rank + 1]; }
 };
+
+// At rank 0: list by list, every rank's `mine[l]` laid end to end in rank order (the global
+// order, where each rank holds its piece of it); elsewhere empty. Every rank passes the same
+// number of lists. Plain data only (core/bytes.hpp).
+template <class T>
+std::vector<std::vector<T>> gather_in_rank_order(const parallel::Communicator& comm,
+                                                 const std::vector<std::vector<T>>& mine) {
+  std::string bytes;
+  ByteWriter w(bytes);
+  for (const std::vector<T>& list : mine) w.vector(list);
+  const std::vector<std::string> parts = comm.gather(bytes);
+  std::vector<std::vector<T>> all;
+  if (!comm.root()) return all;
+  all.resize(mine.size());
+  for (const std::string& part : parts) {
+    ByteReader r(part, "the lists of a rank");
+    for (std::vector<T>& list : all) {
+      const std::vector<T> more = r.template vector<T>(std::uint64_t{1} << 34);
+      list.insert(list.end(), more.begin(), more.end());
+    }
+  }
+  return all;
+}
 
 // Cuts the planes into `ranks` consecutive slabs of about equal grains: rank r's slab starts
 // where the grains before it come nearest to r/ranks of all of them. With few planes or grains

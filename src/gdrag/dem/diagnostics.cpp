@@ -11,8 +11,14 @@
 namespace gdrag::dem {
 
 std::vector<ContactRecord> Engine::contacts() const {
-  std::vector<ContactRecord> out;
-  auto pair_record = [&](std::uint32_t i, std::uint32_t j, const Vec3& force, double overlap) {
+  // Kind by kind, as one process lists them: the grain pairs by row, each large particle's
+  // list, each wall's list (both by grain), then the large particles' other contacts. Spread
+  // over ranks, each rank lists its owned grains' and rank 0 lays the ranks' end to end.
+  const std::uint32_t begin = owned_begin(), end = owned_end();
+  const bool root = !distributed() || decomposition_.comm->root();
+  std::vector<std::vector<ContactRecord>> kinds(2 + large_lists_.size() + walls_.size());
+  auto pair_record = [&](std::vector<ContactRecord>& out, std::uint32_t i, std::uint32_t j,
+                         const Vec3& force, double overlap) {
     const Vec3 d = p_.position[i] - p_.position[j];
     const Vec3 n = d.normalized();
     ContactRecord r;
@@ -24,19 +30,22 @@ std::vector<ContactRecord> Engine::contacts() const {
     r.normal_force = force.dot(n);
     out.push_back(r);
   };
-  for (std::uint32_t i = 0; i < grain_count_; ++i)
+  for (std::uint32_t i = begin; i < end; ++i)
     for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k)
       if (pairs_.overlap[k] > 0)
-        pair_record(i, pairs_.partner[k], pairs_.force[k], pairs_.overlap[k]);
-  for (const LargeList& list : large_lists_)
+        pair_record(kinds[0], i, pairs_.partner[k], pairs_.force[k], pairs_.overlap[k]);
+  for (std::size_t q = 0; q < large_lists_.size(); ++q) {  // these hold owned grains only
+    const LargeList& list = large_lists_[q];
     for (std::size_t entry = 0; entry < list.size(); ++entry)
       if (list.overlap[entry] > 0)
-        pair_record(list.owner, list.grain[entry], list.force[entry], list.overlap[entry]);
+        pair_record(kinds[1 + q], list.owner, list.grain[entry], list.force[entry],
+                    list.overlap[entry]);
+  }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const ContactList& list = wall_lists_[w];
     for (std::size_t entry = 0; entry < list.size(); ++entry) {
-      if (list.overlap[entry] <= 0) continue;
       const std::uint32_t k = list.grain[entry];
+      if (list.overlap[entry] <= 0 || k < begin || k >= end) continue;
       Vec3 normal;
       const double gap = walls_[w].gap(p_.position[k], normal);
       ContactRecord r;
@@ -46,29 +55,35 @@ std::vector<ContactRecord> Engine::contacts() const {
       r.force = list.force[entry];
       r.overlap = list.overlap[entry];
       r.normal_force = list.force[entry].dot(normal);
-      out.push_back(r);
+      kinds[1 + large_lists_.size() + w].push_back(r);
     }
   }
-  // Large particles against walls or each other: recomputed geometry, force not kept.
-  for (const auto& [key, history] : large_extra_history_) {
-    (void)history;
-    ContactRecord r;
-    r.i = key.first;
-    r.j = key.second;
-    const std::size_t i = index_of(key.first);
-    Vec3 normal;
-    if (key.second < 0) {
-      const double gap = walls_[-1 - key.second].gap(p_.position[i], normal);
-      r.overlap = p_.radius[i] - gap;
-      r.point = p_.position[i] - gap * normal;
-    } else {
-      const std::size_t j = index_of(key.second);
-      const Vec3 d = p_.position[i] - p_.position[j];
-      r.overlap = p_.radius[i] + p_.radius[j] - d.norm();
-      r.point = p_.position[i] - lever_arm(p_.radius[i], r.overlap) * d.normalized();
+  // Large particles against walls or each other (the same on every rank): recomputed
+  // geometry, force not kept.
+  if (root)
+    for (const auto& [key, history] : large_extra_history_) {
+      (void)history;
+      ContactRecord r;
+      r.i = key.first;
+      r.j = key.second;
+      const std::size_t i = index_of(key.first);
+      Vec3 normal;
+      if (key.second < 0) {
+        const double gap = walls_[-1 - key.second].gap(p_.position[i], normal);
+        r.overlap = p_.radius[i] - gap;
+        r.point = p_.position[i] - gap * normal;
+      } else {
+        const std::size_t j = index_of(key.second);
+        const Vec3 d = p_.position[i] - p_.position[j];
+        r.overlap = p_.radius[i] + p_.radius[j] - d.norm();
+        r.point = p_.position[i] - lever_arm(p_.radius[i], r.overlap) * d.normalized();
+      }
+      kinds.back().push_back(r);
     }
-    out.push_back(r);
-  }
+  if (distributed()) kinds = gather_in_rank_order(*decomposition_.comm, kinds);
+  std::vector<ContactRecord> out;
+  for (const std::vector<ContactRecord>& kind : kinds)
+    out.insert(out.end(), kind.begin(), kind.end());
   return out;
 }
 
@@ -174,36 +189,49 @@ EnergyReport Engine::energy() const {
   const Decomposition& d = decomposition_;
   EnergyTerms mine = energy_terms(d.owned_begin, d.owned_end, false);
   mine.large = energy_terms(0, 0, true).large;
-  std::string bytes;
-  ByteWriter w(bytes);
-  w.vector(mine.particles);
-  w.vector(mine.pairs);
-  for (const std::vector<double>& list : mine.large) w.vector(list);
-  for (const std::vector<double>& wall : mine.walls) w.vector(wall);
-  const std::vector<std::string> parts = d.comm->gather(bytes);
+  std::vector<std::vector<double>> lists{std::move(mine.particles), std::move(mine.pairs)};
+  for (std::vector<std::vector<double>>* kind : {&mine.large, &mine.walls})
+    for (std::vector<double>& list : *kind) lists.push_back(std::move(list));
+  std::vector<std::vector<double>> all = gather_in_rank_order(*d.comm, lists);
   EnergyReport report;
   if (d.comm->root()) {
-    EnergyTerms all;
-    all.walls.resize(walls_.size());
-    all.large.resize(large_lists_.size());
-    auto extend = [](std::vector<double>& to, const std::vector<double>& more) {
-      to.insert(to.end(), more.begin(), more.end());
-    };
-    for (const std::string& part : parts) {
-      ByteReader r(part, "the energy terms of a rank");
-      constexpr std::uint64_t kMost = std::uint64_t{1} << 34;
-      extend(all.particles, r.vector<double>(kMost));
-      extend(all.pairs, r.vector<double>(kMost));
-      for (std::vector<double>& list : all.large) extend(list, r.vector<double>(kMost));
-      for (std::vector<double>& wall : all.walls) extend(wall, r.vector<double>(kMost));
+    EnergyTerms terms;
+    terms.particles = std::move(all[0]);
+    const std::vector<double> large_own = energy_terms(0, 0, true).particles;
+    terms.particles.insert(terms.particles.end(), large_own.begin(), large_own.end());
+    terms.pairs = std::move(all[1]);
+    auto next = all.begin() + 2;
+    for (std::vector<std::vector<double>>* kind : {&terms.large, &terms.walls}) {
+      const std::size_t n = kind == &terms.large ? large_lists_.size() : walls_.size();
+      for (std::size_t q = 0; q < n; ++q) kind->push_back(std::move(*next++));
     }
-    extend(all.particles, energy_terms(0, 0, true).particles);
-    report = all.sum();
+    report = terms.sum();
   }
-  std::string result(reinterpret_cast<const char*>(&report), sizeof report);
-  result = d.comm->broadcast(std::move(result));
-  std::memcpy(&report, result.data(), sizeof report);
-  return report;
+  return d.comm->broadcast_value(report);
+}
+
+std::uint64_t Engine::total_particles() const {
+  if (!distributed()) return p_.size();
+  const std::uint64_t owned = owned_end() - owned_begin();
+  return decomposition_.comm->sum(owned) + (p_.size() - grain_count_);
+}
+
+double Engine::ordered_sum(const ParticleTerm& term) const {
+  double sum = 0.0;
+  if (!distributed()) {
+    for (std::size_t k = 0; k < p_.size(); ++k) sum += term(p_, k);
+    return sum;
+  }
+  std::vector<double> mine;
+  mine.reserve(owned_end() - owned_begin());
+  for (std::uint32_t k = owned_begin(); k < owned_end(); ++k) mine.push_back(term(p_, k));
+  const std::vector<std::vector<double>> all =
+      gather_in_rank_order(*decomposition_.comm, std::vector<std::vector<double>>{std::move(mine)});
+  if (decomposition_.comm->root()) {
+    for (double t : all[0]) sum += t;
+    for (std::size_t k = grain_count_; k < p_.size(); ++k) sum += term(p_, k);
+  }
+  return decomposition_.comm->broadcast_value(sum);
 }
 
 Vec3 Engine::momentum() const {

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <limits>
 #include <map>
@@ -48,6 +49,11 @@
 #include "gdrag/dem/wall.hpp"
 
 namespace gdrag::dem {
+
+// The refusal of adaptive activity over several ranks (not built yet).
+inline constexpr const char* kAdaptiveOverRanks =
+    "adaptive activity over several ranks: not yet; run on one rank, or with [simulation] "
+    "activity = \"exact\"";
 
 struct EngineSettings {
   double dt = 0.0;
@@ -163,10 +169,18 @@ class Engine {
 
   // The current index of the particle with `id` (indices change when grains are sorted).
   std::size_t index_of(std::int64_t id) const;
+  // Spread over ranks, contacts() is collective and rank 0 gets every contact of the run in one
+  // process's order (the others get none).
   std::vector<ContactRecord> contacts() const;
+  // Spread over ranks, these are collective: every rank calls them and gets the same value,
+  // one process's bits (see diagnostics.cpp).
   std::size_t contact_count() const;
-  // Spread over ranks, these three are collective: every rank calls them and gets the same
-  // value, the one process's bits for energy() (see diagnostics.cpp).
+  // The particles of the whole run: every rank's grains, the large particles once.
+  std::uint64_t total_particles() const;
+  // Σ term(particles(), k) over the run's particles in one process's order: the grains in the
+  // global order, then the large particles.
+  using ParticleTerm = std::function<double(const ParticleStore&, std::size_t)>;
+  double ordered_sum(const ParticleTerm& term) const;
   EnergyReport energy() const;
   Vec3 momentum() const;
   const NeighborStats& neighbor_stats() const { return stats_; }
@@ -350,6 +364,24 @@ class Engine {
   std::map<std::pair<std::int64_t, std::int64_t>, ContactHistory> large_extra_history_;
   NeighborStats stats_;
   Decomposition decomposition_;
+};
+
+// Every particle of the run at rank 0, in one process's order (grains, then the large
+// particles): the engine's own in one process, a gathered copy when it is spread over ranks,
+// nothing at the other ranks. Collective.
+class AllParticles {
+ public:
+  explicit AllParticles(const Engine& engine) : engine_(engine) {
+    if (engine.distributed()) gathered_ = engine.gather_particles();
+  }
+  // Whether this rank holds them (rank 0 or one process).
+  bool here() const { return engine_.writes_files(); }
+  const ParticleStore& operator*() const { return gathered_ ? *gathered_ : engine_.particles(); }
+  const ParticleStore* operator->() const { return &**this; }
+
+ private:
+  const Engine& engine_;
+  std::optional<ParticleStore> gathered_;
 };
 
 template <class AfterStep>

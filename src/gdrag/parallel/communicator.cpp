@@ -239,6 +239,11 @@ double Communicator::max(double value) const {
   return value;
 }
 
+double Communicator::min(double value) const {
+  min(std::span<double>(&value, 1));
+  return value;
+}
+
 std::uint64_t Communicator::sum(std::uint64_t value) const {
   sum(std::span<std::uint64_t>(&value, 1));
   return value;

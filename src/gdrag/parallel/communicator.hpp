@@ -9,6 +9,7 @@
 // would make results depend on the rank count (the engine gathers terms in its global order
 // instead, see dem/decomposition.hpp).
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@ class Communicator {
   void min(std::span<double> values) const;
   void sum(std::span<std::uint64_t> values) const;
   double max(double value) const;
+  double min(double value) const;
   std::uint64_t sum(std::uint64_t value) const;
   bool any(bool value) const;
   // The sum of `value` over the ranks before this one.
@@ -48,6 +50,14 @@ class Communicator {
   std::vector<std::string> all_gather(const std::string& mine) const;
   // Rank 0's bytes, on every rank.
   std::string broadcast(std::string bytes) const;
+  // Rank 0's value of plain data (a number, a struct of numbers), on every rank.
+  template <class T>
+  T broadcast_value(T value) const {
+    std::string bytes(reinterpret_cast<const char*>(&value), sizeof value);
+    bytes = broadcast(std::move(bytes));
+    std::memcpy(static_cast<void*>(&value), bytes.data(), sizeof value);
+    return value;
+  }
   void barrier() const;
   // Ends every rank of the run at once (a rank that cannot go on must not leave the others
   // waiting for it).

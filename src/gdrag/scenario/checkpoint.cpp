@@ -11,6 +11,7 @@
 #include "gdrag/core/bytes.hpp"
 #include "gdrag/core/error.hpp"
 #include "gdrag/io/atomic_file.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/simulation_spec.hpp"
 
 namespace gdrag::scenario {
@@ -127,6 +128,7 @@ void RotatingCheckpoint::write(const io::Json& state, const dem::Engine& engine)
 }
 
 void RotatingCheckpoint::remove() const {
+  if (!parallel::Communicator::world().root()) return;  // rank 0 writes and removes the files
   std::error_code ignored;
   for (const std::filesystem::path& file : {newest(), previous()})
     std::filesystem::remove(file, ignored);

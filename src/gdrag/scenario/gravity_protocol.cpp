@@ -9,7 +9,9 @@
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/core/interrupt.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/deposition.hpp"
+#include "gdrag/scenario/rank_agreement.hpp"
 #include "gdrag/scenario/simulation_spec.hpp"
 
 namespace gdrag::scenario {
@@ -30,13 +32,13 @@ constexpr int kCalmChecks = 2;
 // diameter).
 class SettleCriterion {
  public:
-  SettleCriterion(const dem::ParticleStore& p, double g) {
-    double mass = 0.0, diameter = 0.0;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      mass += p.mass[k];
-      diameter += 2 * p.radius[k];
-    }
-    const double n = static_cast<double>(std::max<std::size_t>(p.size(), 1));
+  // Collective over ranks.
+  SettleCriterion(const dem::Engine& engine, double g) {
+    const double mass =
+        engine.ordered_sum([](const dem::ParticleStore& p, std::size_t k) { return p.mass[k]; });
+    const double diameter = engine.ordered_sum(
+        [](const dem::ParticleStore& p, std::size_t k) { return 2 * p.radius[k]; });
+    const double n = static_cast<double>(std::max<std::uint64_t>(engine.total_particles(), 1));
     mean_diameter_ = diameter / n;
     energy_scale_ = (mass / n) * g * mean_diameter_;
     earliest_ = g > 0 ? std::sqrt(2 * mean_diameter_ / g) : INFINITY;
@@ -53,11 +55,11 @@ class SettleCriterion {
   bool possible() const { return std::isfinite(earliest_); }
   double mean_diameter() const { return mean_diameter_; }
   double earliest() const { return earliest_; }
-  // Mean kinetic energy per grain over m̄ g d̄.
+  // Mean kinetic energy per grain over m̄ g d̄ (collective over ranks).
   double kinetic_ratio(const dem::Engine& engine) const {
     const dem::EnergyReport energy = engine.energy();
     const double per_grain =
-        (energy.translational + energy.rotational) / static_cast<double>(engine.particles().size());
+        (energy.translational + energy.rotational) / static_cast<double>(engine.total_particles());
     return per_grain / energy_scale_;
   }
 
@@ -124,10 +126,12 @@ class SteadinessWatch {
   std::deque<Sample> samples_;
 };
 
-double mean_height(const dem::ParticleStore& p, double floor_z) {
-  double sum = 0.0;
-  for (const Vec3& x : p.position) sum += x.z() - floor_z;
-  return sum / static_cast<double>(p.size());
+// Collective over ranks.
+double mean_height(const dem::Engine& engine, double floor_z) {
+  const double sum = engine.ordered_sum([floor_z](const dem::ParticleStore& p, std::size_t k) {
+    return p.position[k].z() - floor_z;
+  });
+  return sum / static_cast<double>(engine.total_particles());
 }
 
 std::uint64_t steps_per_check(const dem::Engine& engine) {
@@ -150,7 +154,8 @@ constexpr double kAdvisedStepFraction = 0.25;  // of t_R: the measured column se
 
 std::string heating_message(const dem::Engine& engine, double ratio, double window,
                             double height_range, double diameter) {
-  const double rayleigh = smallest_rayleigh_time(engine.particles(), engine.materials());
+  const double rayleigh = parallel::Communicator::world().min(
+      smallest_rayleigh_time(engine.particles(), engine.materials()));
   const double dt = engine.settings().dt;
   const double bound = kAdvisedStepFraction * rayleigh;
   const double advised = dt > bound ? bound : 0.5 * dt;
@@ -163,17 +168,22 @@ std::string heating_message(const dem::Engine& engine, double ratio, double wind
       advised);
 }
 
-// Calls the stage's checkpoint writer when its interval has passed or a signal asks to stop.
+// Calls the stage's checkpoint writer when its interval has passed or a signal asks to stop;
+// says what the ranks agreed (rank_agreement.hpp), so that the caller stops when asked to.
 class CheckpointPacer {
  public:
   explicit CheckpointPacer(const StageCheckpoints& checkpoints) : checkpoints_(checkpoints) {}
   template <class State>
-  void between_checks(const dem::Engine& engine, State&& state) {
-    if (!checkpoints_.write) return;
-    const bool due = checkpoints_.interval > 0 && seconds_since(last_) >= checkpoints_.interval;
-    if (!due && !interrupt_requested()) return;
-    checkpoints_.write(engine, state());
-    last_ = Clock::now();
+  StopRequests between_checks(const dem::Engine& engine, State&& state) {
+    const bool writes = static_cast<bool>(checkpoints_.write);
+    const StopRequests asked = agreed(
+        {writes && checkpoints_.interval > 0 && seconds_since(last_) >= checkpoints_.interval,
+         interrupt_requested()});
+    if (writes && (asked.checkpoint || asked.interrupt)) {
+      checkpoints_.write(engine, state());
+      last_ = Clock::now();
+    }
+    return asked;
   }
 
  private:
@@ -238,12 +248,11 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
                        const StageCheckpoints& checkpoints) {
   StageReport report;
   report.stage = "settle";
-  report.particles = engine.particles().size();
+  report.particles = engine.total_particles();
   engine.set_gravity(-bed.preparation_gravity * Vec3::UnitZ());
   const io::Json* resume = checkpoints.resume;
-  const SettleCriterion criterion =
-      resume ? SettleCriterion(resume->at("criterion"))
-             : SettleCriterion(engine.particles(), bed.preparation_gravity);
+  const SettleCriterion criterion = resume ? SettleCriterion(resume->at("criterion"))
+                                           : SettleCriterion(engine, bed.preparation_gravity);
   if (!criterion.possible()) {
     report.ended_by = "no preparation gravity: the bed is used as placed";
     return report;
@@ -254,7 +263,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
                                                : engine.neighbor_stats().rebuilds;
   const double t0 = resume ? resume->at("t0").get<double>() : engine.time();
   const std::uint64_t check = steps_per_check(engine);
-  progress.begin("settle", bed.settle_time_limit, engine.particles().size());
+  progress.begin("settle", bed.settle_time_limit, report.particles);
   double ratio = INFINITY;
   int calm_checks = 0;
   const double diameter = criterion.mean_diameter();
@@ -296,7 +305,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
     const double now = criterion.kinetic_ratio(engine);
     history["time"].push_back(t);
     history["kinetic_energy_per_grain_over_mgd"].push_back(now);
-    const double height = mean_height(engine.particles(), 0.0);
+    const double height = mean_height(engine, 0.0);
     history["mean_z"].push_back(height);
     if (t >= criterion.earliest()) {
       ratio = now;
@@ -329,8 +338,7 @@ StageReport settle_bed(dem::Engine& engine, const BedSpec& bed, Progress& progre
           bed.settle_time_limit, ratio, bed.settle_energy);
       break;
     }
-    pacer.between_checks(engine, state);
-    throw_if_interrupted();
+    stop_if_interrupted(pacer.between_checks(engine, state));
   }
   report.simulated_time = engine.time() - t0;
   report.wall_time = wall_before + seconds_since(start);
@@ -350,18 +358,17 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
                       const StageCheckpoints& checkpoints) {
   StageReport report;
   report.stage = "relax";
-  report.particles = engine.particles().size();
+  report.particles = engine.total_particles();
   engine.set_gravity(gravity);
   const io::Json* resume = checkpoints.resume;
-  const SettleCriterion criterion = resume ? SettleCriterion(resume->at("criterion"))
-                                           : SettleCriterion(engine.particles(), gravity.norm());
+  const SettleCriterion criterion =
+      resume ? SettleCriterion(resume->at("criterion")) : SettleCriterion(engine, gravity.norm());
   const auto start = Clock::now();
   const double wall_before = resume ? resume->at("wall_time").get<double>() : 0.0;
   const std::uint64_t rebuilds_before = resume ? resume->at("rebuilds_before").get<std::uint64_t>()
                                                : engine.neighbor_stats().rebuilds;
   const double t0 = resume ? resume->at("t0").get<double>() : engine.time();
-  const double h0 =
-      resume ? resume->at("h0").get<double>() : mean_height(engine.particles(), region.floor_z);
+  const double h0 = resume ? resume->at("h0").get<double>() : mean_height(engine, region.floor_z);
   const std::uint64_t check = steps_per_check(engine);
   double expansion = resume ? resume->at("expansion").get<double>() : 0.0;
   int calm_checks = resume ? resume->at("calm_checks").get<int>() : 0;
@@ -379,7 +386,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
                     {"expansion", expansion},
                     {"calm_checks", calm_checks}};
   };
-  progress.begin("relax", relaxation.duration, engine.particles().size());
+  progress.begin("relax", relaxation.duration, report.particles);
   // Counted in steps, so that the stage lasts its duration to the step (a sum of dt's falls
   // short of it by rounding and would take one check more).
   const std::uint64_t total =
@@ -390,7 +397,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
     report.steps += steps;
     const double t = engine.time() - t0;
     progress.update(t, report.steps);
-    expansion = mean_height(engine.particles(), region.floor_z) / h0 - 1;
+    expansion = mean_height(engine, region.floor_z) / h0 - 1;
     if (expansion >= relaxation.expansion) {
       report.ended_by = fmt::format("expanded by {:.2f} %", 100 * expansion);
       break;
@@ -406,8 +413,7 @@ StageReport relax_bed(dem::Engine& engine, const RelaxationSpec& relaxation, con
           fmt::format("duration {} s (expanded by {:.2f} %)", relaxation.duration, 100 * expansion);
       break;
     }
-    pacer.between_checks(engine, state);
-    throw_if_interrupted();
+    stop_if_interrupted(pacer.between_checks(engine, state));
   }
   if (relaxation.quench) engine.zero_velocities();
   report.simulated_time = engine.time() - t0;

@@ -10,6 +10,7 @@
 #include "gdrag/io/atomic_file.hpp"
 #include "gdrag/io/snapshot.hpp"
 #include "gdrag/io/trajectory.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/checkpoint.hpp"
 
 namespace gdrag::scenario {
@@ -103,6 +104,13 @@ std::filesystem::path checkpoint_source(const ImpactSpec& spec,
   if (from) return *from;
   if (spec.bed.source == BedSpec::Source::checkpoint) return spec.bed.file;
   return {};
+}
+
+// Launched on several ranks, the engine spreads over them before it takes a step (each rank
+// has built or loaded the whole bed); the stages then see one process's bits.
+void spread(dem::Engine& engine) {
+  const parallel::Communicator& world = parallel::Communicator::world();
+  if (world.distributed() && !engine.distributed()) engine.distribute(world);
 }
 
 RotatingCheckpoint impact_checkpoints(const std::filesystem::path& dir) {
@@ -218,6 +226,7 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
             {"between", overlap.between.empty() ? io::Json() : io::Json(overlap.between)}};
       bed->engine.set_time_step(preparation_dt);
     }
+    spread(bed->engine);
     stages.push_back(settle_bed(
         bed->engine, spec.bed, progress,
         stage_checkpoints(settling_under_way ? &stage_under_way : nullptr, stage_extra)));
@@ -238,11 +247,13 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
           "start from the bed's prepared.gdck instead",
           source.string(), fmt::join(bed->engine.settings().gravity, ", "),
           fmt::join(gravity, ", "));
+    spread(bed->engine);
     return std::move(*bed);
   }
   const bool relaxing_under_way =
       !stage_under_way.is_null() && stage_under_way.at("stage") == "relax";
   bed->engine.set_time_step(preparation_dt);
+  spread(bed->engine);
   stages.push_back(relax_bed(
       bed->engine, spec.relaxation, spec.bed, bed->region, gravity, progress,
       stage_checkpoints(relaxing_under_way ? &stage_under_way : nullptr, io::Json::object())));
@@ -257,8 +268,12 @@ PreparedBed prepare_bed(const ImpactSpec& spec, const std::optional<std::filesys
   return std::move(*bed);
 }
 
+// Collective over ranks: rank 0 measures every grain, in one process's order.
 BedMetrics measure(const PreparedBed& bed) {
-  BedMetrics m = measure_bed(bed.engine.particles(), bed.region);
+  const dem::AllParticles all(bed.engine);
+  BedMetrics m;
+  if (all.here()) m = measure_bed(*all, bed.region);
+  m = parallel::Communicator::world().broadcast_value(m);
   m.contacts = bed.engine.contact_count();
   return m;
 }
@@ -268,8 +283,12 @@ BedMetrics measure(const PreparedBed& bed) {
 ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& options) {
   ImpactRunResult result;
   result.threads = use_threads(options.threads);
-  io::ensure_directory(options.out_dir);
-  Progress progress(options.progress);
+  const parallel::Communicator& world = parallel::Communicator::world();
+  if (world.distributed() && spec.simulation.activity.adaptive())
+    fail("{}", dem::kAdaptiveOverRanks);
+  // Spread over ranks, rank 0 writes the files and draws the progress.
+  if (world.root()) io::ensure_directory(options.out_dir);
+  Progress progress(world.root() ? options.progress : Progress::Mode::off);
   const auto start = Clock::now();
   PreparedBed bed = prepare_bed(spec, options.from_checkpoint, options.out_dir, progress,
                                 result.stages, result.checkpoints, options.resume);
@@ -286,14 +305,13 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
         fail("{}: the checkpoint's scenario state is incomplete ({})", file.string(), e.what());
       }
       bed.engine = std::move(c->engine);
+      spread(bed.engine);
     }
   }
 
-  io::Json summary{{"version", kVersion},
-                   {"config_hash", spec.simulation.config_hash},
-                   {"seed", bed.seed},
-                   {"threads", result.threads},
-                   {"dt", bed.engine.settings().dt}};
+  io::Json summary{{"version", kVersion},   {"config_hash", spec.simulation.config_hash},
+                   {"seed", bed.seed},      {"threads", result.threads},
+                   {"ranks", world.size()}, {"dt", bed.engine.settings().dt}};
   if (const auto source = checkpoint_source(spec, options.from_checkpoint); !source.empty())
     summary["from_checkpoint"] = io::relative_to(source, options.out_dir);
   if (spec.projectile) {
@@ -309,8 +327,11 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
     ImpactOutcome& impact = result.impact.emplace(run_impact_stage(
         bed.engine, context, progress, resumed ? &*resumed : nullptr, write_impact_checkpoint));
     result.stages.push_back(impact.stage);
-    io::write_trajectory(options.out_dir / "trajectory.csv", impact.trajectory);
-    if (!impact.snapshots.empty()) io::write_pvd(options.out_dir / "impact.pvd", impact.snapshots);
+    if (world.root()) {
+      io::write_trajectory(options.out_dir / "trajectory.csv", impact.trajectory);
+      if (!impact.snapshots.empty())
+        io::write_pvd(options.out_dir / "impact.pvd", impact.snapshots);
+    }
     // The run is complete: its impact checkpoints have served.
     impact_checkpoints(options.out_dir).remove();
   }
@@ -344,7 +365,7 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
   io::Json written = io::Json::array();
   for (const auto& c : result.checkpoints) written.push_back(c.filename().string());
   summary["checkpoints"] = written;
-  io::write_json(options.out_dir / "summary.json", summary);
+  if (world.root()) io::write_json(options.out_dir / "summary.json", summary);
   result.summary = std::move(summary);
   return result;
 }
@@ -357,6 +378,7 @@ BenchResult bench_impact(const ImpactSpec& spec,
   std::vector<StageReport> stages;
   std::vector<std::filesystem::path> none;
   PreparedBed bed = prepare_bed(spec, from_checkpoint, {}, quiet, stages, none);
+  spread(bed.engine);
   if (spec.projectile) launch_projectile(bed.engine, spec, bed.region);
   return bench_engine(bed.engine, steps, warmup);
 }

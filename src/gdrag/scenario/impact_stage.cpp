@@ -9,7 +9,9 @@
 #include "gdrag/core/error.hpp"
 #include "gdrag/core/interrupt.hpp"
 #include "gdrag/io/atomic_file.hpp"
+#include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/deposition.hpp"
+#include "gdrag/scenario/rank_agreement.hpp"
 
 namespace gdrag::scenario {
 namespace {
@@ -142,11 +144,19 @@ std::int64_t launch_projectile(dem::Engine& engine, const ImpactSpec& spec,
   if (spec.simulation.impact_skin) engine.set_skin(*spec.simulation.impact_skin);
   engine.set_activity(activity_at_launch(spec));
   const dem::ParticleStore& p = engine.particles();
+  // Spread over ranks, the highest id and the clearance are maxima over every rank's grains.
+  const parallel::Communicator& world = parallel::Communicator::world();
   std::int64_t id = 0;
   for (std::int64_t existing : p.id) id = std::max(id, existing + 1);
+  if (world.distributed()) {
+    constexpr double kExact = 9007199254740992.0;  // 2^53: larger ids would not pass as doubles
+    if (static_cast<double>(id) >= kExact) fail("particle ids reach 2^53: no id left to give");
+    id = static_cast<std::int64_t>(world.max(static_cast<double>(id)));
+  }
   const Vec3 at = projectile.horizontal_position.value_or(region.axis_point);
   const double r = projectile.diameter / 2;
-  const double z = clearance_height(p, at.x(), at.y(), r, region.floor_z + r) + projectile.gap;
+  const double z =
+      world.max(clearance_height(p, at.x(), at.y(), r, region.floor_z + r)) + projectile.gap;
   engine.add_particle(Vec3(at.x(), at.y(), z), projectile.v0 * projectile.direction,
                       projectile.angular_velocity, r, projectile.mass, projectile.material, id);
   return id;
@@ -154,7 +164,8 @@ std::int64_t launch_projectile(dem::Engine& engine, const ImpactSpec& spec,
 
 io::Snapshot snapshot_of(const dem::Engine& engine, std::optional<std::int64_t> projectile_id,
                          bool with_contacts) {
-  const dem::ParticleStore& p = engine.particles();
+  const dem::AllParticles all(engine);
+  const dem::ParticleStore& p = *all;
   io::Snapshot s;
   s.time = engine.time();
   s.ids = p.id;
@@ -187,7 +198,7 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   const std::int64_t id =
       resume ? resume->projectile_id : launch_projectile(engine, spec, context.region);
   ProjectileHandle handle(engine, id);
-  out.stage.particles = engine.particles().size();
+  out.stage.particles = engine.total_particles();
   const double dt = engine.settings().dt;
   const double t0 = resume ? resume->launch_time : engine.time();
   const double r = projectile.diameter / 2;
@@ -209,13 +220,15 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   const std::uint64_t sample_every = steps_for(spec.output.trajectory_interval, dt);
   const std::uint64_t snapshot_every =
       spec.output.snapshot_interval > 0 ? steps_for(spec.output.snapshot_interval, dt) : 0;
+  // Spread over ranks, every rank takes part in a frame and rank 0 writes it.
   auto write_frame = [&] {
     const std::string name = fmt::format("snapshots/impact_{:05d}.vtp", out.snapshots.size());
-    io::write_snapshot(context.out_dir / name, snapshot_of(engine, id, spec.output.contacts));
+    const io::Snapshot frame = snapshot_of(engine, id, spec.output.contacts);
+    if (engine.writes_files()) io::write_snapshot(context.out_dir / name, frame);
     out.snapshots.emplace_back(engine.time() - t0, name);
   };
   if (snapshot_every > 0) {
-    io::ensure_directory(context.out_dir / "snapshots");
+    if (engine.writes_files()) io::ensure_directory(context.out_dir / "snapshots");
     if (!resume) write_frame();
   }
 
@@ -234,7 +247,7 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
     }
     return s;
   };
-  progress.begin("impact", spec.simulation.duration, engine.particles().size(), status);
+  progress.begin("impact", spec.simulation.duration, out.stage.particles, status);
   std::optional<double> rest_since = resume ? resume->rest_since : std::nullopt;
   bool touched = resume ? resume->touched : false;
   std::uint64_t n = resume ? resume->steps : 0;
@@ -243,7 +256,7 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   std::optional<StopReason> stop;
   const bool checkpoints = write_checkpoint && spec.output.checkpoint_interval > 0;
   auto last_checkpoint = Clock::now();
-  bool checkpoint_due = false;
+  StopRequests asked;  // a checkpoint due, a signal (rank_agreement.hpp)
   // After each step: the projectile, the clock and the forces are up to date (the grains are
   // only between runs, see Engine::run_watching).
   auto after_step = [&] {
@@ -276,12 +289,18 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
       out.final_depth = context.bed.surface_z - (p.position[k].z() - r);
     }
     // A checkpoint that is due ends the run (the grains' velocities are then whole).
-    if (checkpoints && !stop && (n & 63) == 0 &&
-        std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
-            spec.output.checkpoint_interval)
-      checkpoint_due = true;
-    // An interrupt ends the run between steps; the loop below then throws.
-    return stop.has_value() || checkpoint_due || interrupt_requested();
+    const bool look = (n & 63) == 0;
+    const bool due = checkpoints && !stop && look &&
+                     std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                         spec.output.checkpoint_interval;
+    // An interrupt ends the run between steps; the loop below then throws. Spread over ranks,
+    // they agree every 64 steps (the stop itself is the same on every rank).
+    const StopRequests mine{asked.checkpoint || due, interrupt_requested()};
+    if (!engine.distributed())
+      asked = mine;
+    else if (look)
+      asked = agreed(mine);
+    return stop.has_value() || asked.checkpoint || asked.interrupt;
   };
   auto progress_now = [&] {
     ImpactProgress now;
@@ -308,13 +327,13 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
     engine.run_watching(steps, after_step);
     if (snapshot_every > 0 && (n % snapshot_every == 0 || stop)) write_frame();
     // Stopped by a signal: a checkpoint of this very step, then the stop.
-    if (interrupt_requested() && write_checkpoint && !stop) checkpoint_due = true;
-    if (checkpoint_due) {
+    if (asked.interrupt && write_checkpoint && !stop) asked.checkpoint = true;
+    if (asked.checkpoint) {
       write_checkpoint(engine, progress_now());
-      checkpoint_due = false;
+      asked.checkpoint = false;
       last_checkpoint = Clock::now();
     }
-    throw_if_interrupted();
+    stop_if_interrupted(asked);
   }
   out.stage.steps = n;
   out.stage.simulated_time = engine.time() - t0;

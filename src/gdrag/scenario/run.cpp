@@ -17,6 +17,7 @@
 #include "gdrag/io/atomic_file.hpp"
 #include "gdrag/parallel/communicator.hpp"
 #include "gdrag/scenario/checkpoint.hpp"
+#include "gdrag/scenario/rank_agreement.hpp"
 
 namespace gdrag::scenario {
 namespace {
@@ -24,10 +25,9 @@ namespace {
 // One frame of particles.csv, in id order (spread over ranks: gathered, written by rank 0 into
 // `out`, which the others do not have).
 void write_frame(std::ostream* out, const dem::Engine& engine) {
-  std::optional<dem::ParticleStore> gathered;
-  if (engine.distributed()) gathered = engine.gather_particles();
+  const dem::AllParticles all(engine);
   if (!out) return;
-  const dem::ParticleStore& p = gathered ? *gathered : engine.particles();
+  const dem::ParticleStore& p = *all;
   std::vector<std::size_t> by_id(p.size());
   std::iota(by_id.begin(), by_id.end(), 0);
   std::sort(by_id.begin(), by_id.end(),
@@ -42,13 +42,6 @@ void write_frame(std::ostream* out, const dem::Engine& engine) {
                    v.z(), w.x(), w.y(), w.z(), p.radius[k]);
   }
   out->write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-}
-
-// The particles of the whole run (every rank's grains, and the large particles once).
-std::uint64_t particle_count(const dem::Engine& engine) {
-  if (!engine.distributed()) return engine.particles().size();
-  const std::uint64_t owned = engine.owned_end() - engine.owned_begin();
-  return engine.decomposition().comm->sum(owned) + engine.particles().size() - engine.grain_count();
 }
 
 }  // namespace
@@ -91,7 +84,7 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
     }
   }
   result.ranks = world.size();
-  result.particles = particle_count(engine);
+  result.particles = engine.total_particles();
   result.steps = steps;
   result.particle_steps_per_second =
       static_cast<double>(steps * result.particles) / result.wall_time;
@@ -179,29 +172,26 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
     // A run ends at each frame (the engine merges its steps' kicks within a run), at a due
     // checkpoint and at a signal; where a run ends changes no result.
     const std::uint64_t chunk = every > 0 ? std::min(every - s % every, steps - s) : steps - s;
-    bool checkpoint_due = false, interrupted = false;
+    StopRequests asked;
     std::uint64_t n = 0;
     s += engine.run_watching(chunk, [&] {
       const bool look = (++n & 63) == 0;
       if (periodic && look &&
           std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
               spec.output.checkpoint_interval)
-        checkpoint_due = true;
-      interrupted = interrupt_requested();
+        asked.checkpoint = true;
+      asked.interrupt = interrupt_requested();
       // Spread over ranks, every rank stops at the same step: they agree every 64 steps.
       if (world.distributed()) {
         if (!look) return false;
-        std::array<double, 2> asked{checkpoint_due ? 1.0 : 0.0, interrupted ? 1.0 : 0.0};
-        world.max(asked);
-        checkpoint_due = asked[0] > 0;
-        interrupted = asked[1] > 0;
+        asked = agreed(asked);
       }
-      return checkpoint_due || interrupted;
+      return asked.checkpoint || asked.interrupt;
     });
     if ((every > 0 && s % every == 0) || s == steps) write_frame(frames, engine);
     if (s == steps) break;  // complete: a late signal changes nothing
-    if (checkpoint_due || interrupted) write_run_checkpoint();
-    if (interrupted) throw Interrupted(interrupt_signal() != 0 ? interrupt_signal() : SIGTERM);
+    if (asked.checkpoint || asked.interrupt) write_run_checkpoint();
+    stop_if_interrupted(asked);
   }
   const double wall = wall_now();
   if (particles) particles->commit();
@@ -210,7 +200,7 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
   result.steps = steps;
   result.simulated_time = engine.time();
   result.wall_time = wall;
-  const std::uint64_t particle_total = particle_count(engine);
+  const std::uint64_t particle_total = engine.total_particles();
   result.particle_steps_per_second =
       wall > 0 ? static_cast<double>(steps * particle_total) / wall : 0.0;
   const dem::EnergyReport energy = engine.energy();
