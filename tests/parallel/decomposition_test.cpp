@@ -5,6 +5,7 @@
 // failing check never leaves a rank waiting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <optional>
 #include <random>
@@ -159,13 +160,26 @@ TEST(Decomposition, ProjectilesWhoseContactsSpanRanksGiveTheBitsOfOneProcess) {
   const Runs runs = compare_runs(projectile_onto_bed(), 8000);
   const std::size_t first = runs.one.grain_count();
   ASSERT_EQ(runs.one.particles().size(), first + 2) << "projectiles are large particles";
-  std::uint64_t most_ranks = 0;  // touching one projectile at the end
+  // The ranks that own a grain touching one projectile at the end: rank 0 has every contact,
+  // each rank looks for its own grains among them.
+  const std::vector<dem::ContactRecord> contacts = runs.spread.contacts();
+  std::uint64_t most_ranks = 0;
   for (std::size_t projectile : {first, first + 1}) {
     EXPECT_GT(runs.one.particles().velocity[projectile].z(), -1.9) << "the bed should slow it";
     const std::int64_t id = runs.one.particles().id[projectile];
-    bool touches = false;
-    for (const dem::ContactRecord& c : runs.spread.contacts()) touches |= c.i == id || c.j == id;
-    most_ranks = std::max(most_ranks, Communicator::world().sum(std::uint64_t{touches}));
+    std::vector<std::int64_t> touching;
+    for (const dem::ContactRecord& c : contacts)
+      if (c.i == id || c.j == id) touching.push_back(c.i == id ? c.j : c.i);
+    std::string bytes(reinterpret_cast<const char*>(touching.data()),
+                      touching.size() * sizeof(std::int64_t));
+    bytes = Communicator::world().broadcast(std::move(bytes));
+    touching.resize(bytes.size() / sizeof(std::int64_t));
+    std::memcpy(touching.data(), bytes.data(), bytes.size());
+    bool mine = false;
+    for (std::uint32_t k = runs.spread.owned_begin(); k < runs.spread.owned_end(); ++k)
+      mine |= std::find(touching.begin(), touching.end(), runs.spread.particles().id[k]) !=
+              touching.end();
+    most_ranks = std::max(most_ranks, Communicator::world().sum(std::uint64_t{mine}));
   }
   if (Communicator::world().distributed()) {
     EXPECT_GE(most_ranks, 2u);

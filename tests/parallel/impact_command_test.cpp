@@ -96,16 +96,17 @@ TEST(SpreadImpact, ABedPreparedOnTwoRanksIsOneProcessesAndRanksHitItAsOneProcess
         << name << " differs";
 }
 
-// SIGTERM to mpiexec once the impact's first checkpoint is there: the ranks agree on a step,
-// rank 0 writes one checkpoint in one process's layout, and one process resumes it to the
-// files of the run never stopped (mpiexec's own exit code after a signal: docs/parallel.md).
+// SIGTERM to every rank once the impact's first checkpoint is there, as Slurm's scancel sends
+// it (Open MPI's mpiexec passes a SIGTERM of its own on to one rank at best before it kills
+// them all: docs/parallel.md): the ranks agree on a step, rank 0 writes one checkpoint in one
+// process's layout, and one process resumes it to the files of the run never stopped.
 TEST(SpreadImpact, AnImpactStoppedOnThreeRanksResumesAsOneProcess) {
   const Reference& ref = reference();
   const auto out = ref.dir / "stopped";
   const auto stopped = test::run_shell(fmt::format(
       "bash -c '{} & pid=$!; "
       "while [ ! -e {}/impact.gdck ] && kill -0 $pid 2>/dev/null; do sleep 0.005; done; "
-      "kill -TERM $pid; wait $pid'",
+      "kill -TERM $(pgrep -P $pid); wait $pid'",
       mpiexec(
           3, fmt::format("run {} --out {} --threads 1 --quiet", ref.config.string(), out.string())),
       out.string()));

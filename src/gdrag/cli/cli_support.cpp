@@ -43,13 +43,21 @@ int guarded(const std::function<void()>& body) {
     fmt::print(stderr, "gdrag: error: {}\n", error.what());
     return 1;
   } catch (const Interrupted& interrupted) {
-    // Spread over ranks, all stop together (they agree on it), and rank 0 says so.
-    if (spread && !parallel::Communicator::world().root()) return 128 + interrupted.signal();
+    // Spread over ranks, all stop together (they agree on it), and rank 0 says so. The others
+    // wait for it: a rank that exits with a non-zero code makes mpirun kill the rest, rank 0
+    // among them, which may still be writing the checkpoint.
+    const parallel::Communicator& world = parallel::Communicator::world();
+    if (spread && !world.root()) {
+      world.barrier();
+      return 128 + interrupted.signal();
+    }
     fmt::print(stderr,
                "gdrag: {}: every file written is whole; `gdrag run` and `gdrag prepare` go on "
                "from the checkpoint just written with the same command and --resume, "
                "`gdrag campaign` with the same command\n",
                interrupted.what());
+    std::fflush(stderr);
+    if (spread) world.barrier();
     return 128 + interrupted.signal();
   } catch (const std::exception& error) {
     if (spread) end_every_rank(fmt::format("internal error (please report): {}", error.what()), 3);

@@ -61,6 +61,40 @@ struct WallRecord {  // also a large particle's contact: `wall` is then its list
   ContactHistory history;
 };
 
+// Contact records as they arrive, each with the arrival index of the grain that holds it.
+struct HeldRecords {
+  std::vector<PairRecord> pairs;
+  std::vector<WallRecord> walls, large;
+  std::vector<std::uint32_t> pair_holder, wall_holder, large_holder;
+  void add(const std::vector<PairRecord>& p, const std::vector<WallRecord>& w,
+           const std::vector<WallRecord>& l, std::uint32_t holder) {
+    append(pairs, pair_holder, p, holder);
+    append(walls, wall_holder, w, holder);
+    append(large, large_holder, l, holder);
+  }
+  // Another set whose holders count from `base` here.
+  void add(const HeldRecords& more, std::uint32_t base) {
+    extend(pairs, pair_holder, more.pairs, more.pair_holder, base);
+    extend(walls, wall_holder, more.walls, more.wall_holder, base);
+    extend(large, large_holder, more.large, more.large_holder, base);
+  }
+
+ private:
+  template <class Record>
+  static void append(std::vector<Record>& to, std::vector<std::uint32_t>& holders,
+                     const std::vector<Record>& records, std::uint32_t holder) {
+    to.insert(to.end(), records.begin(), records.end());
+    holders.insert(holders.end(), records.size(), holder);
+  }
+  template <class Record>
+  static void extend(std::vector<Record>& to, std::vector<std::uint32_t>& holders,
+                     const std::vector<Record>& records,
+                     const std::vector<std::uint32_t>& their_holders, std::uint32_t base) {
+    to.insert(to.end(), records.begin(), records.end());
+    for (std::uint32_t h : their_holders) holders.push_back(base + h);
+  }
+};
+
 // The entries of a grain in lists sorted by grain, as records.
 void list_records(const std::vector<const ContactList*>& lists, std::uint32_t k,
                   std::vector<WallRecord>& records) {
@@ -73,15 +107,14 @@ void list_records(const std::vector<const ContactList*>& lists, std::uint32_t k,
   }
 }
 
-// The lists rebuilt from records held by grains (arrival index), in the order now (`index`).
+// The lists rebuilt from records held by grains (their index now).
 void lists_from_records(const std::vector<ContactList*>& lists,
                         const std::vector<WallRecord>& records,
-                        const std::vector<std::uint32_t>& holder,
-                        const std::vector<std::uint32_t>& index) {
+                        const std::vector<std::uint32_t>& holder) {
   for (std::size_t l = 0; l < lists.size(); ++l) {
     std::vector<std::pair<std::uint32_t, ContactHistory>> entries;
     for (std::size_t q = 0; q < records.size(); ++q)
-      if (records[q].wall == l) entries.emplace_back(index[holder[q]], records[q].history);
+      if (records[q].wall == l) entries.emplace_back(holder[q], records[q].history);
     std::sort(entries.begin(), entries.end(),
               [](const auto& a, const auto& b) { return a.first < b.first; });
     ContactList& list = *lists[l];
@@ -307,7 +340,9 @@ void Engine::migrate_grains() {
   d.first_plane = cut_planes(per_plane, ranks);
 
   // Each owned grain goes to the rank that owns its plane and, as a ghost, to the ranks whose
-  // slabs its plane borders, with the contacts of its pair row and its walls.
+  // slabs its plane borders, with the contacts of its pair row and its walls. Those that stay
+  // here (owned or as ghosts: most of them) are not packed but copied in place below.
+  const int me = comm.rank();
   const bool rolling = pairs_.keeps_rolling();
   std::vector<std::string> outgoing(ranks);
   std::vector<PairRecord> pair_records;
@@ -324,6 +359,13 @@ void Engine::migrate_grains() {
     w.vector(wall_records);
     w.vector(large_records);
   };
+  // What arrives, in the global order: each grain's state, its old global index and awake
+  // flag, and its records.
+  ParticleStore arrived;
+  std::vector<std::uint64_t> global;
+  std::vector<GrainActivity::Flag> awake;
+  HeldRecords in, kept_records;
+  std::vector<std::uint32_t> kept;  // the owned grains that stay here, in order
   for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
     pair_records.clear();
     for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q)
@@ -334,14 +376,23 @@ void Engine::migrate_grains() {
     list_records(walls_before, k, wall_records);
     list_records(large_before, k, large_records);
     const int owner = d.owner_of(plane[k]);
-    pack(outgoing[owner], k);
-    if (plane[k] > 0 && d.owner_of(plane[k] - 1) != owner)
-      pack(outgoing[d.owner_of(plane[k] - 1)], k);
+    std::array<int, 3> to{owner, -1, -1};
+    if (plane[k] > 0 && d.owner_of(plane[k] - 1) != owner) to[1] = d.owner_of(plane[k] - 1);
     if (plane[k] + 1 < planes && d.owner_of(plane[k] + 1) != owner)
-      pack(outgoing[d.owner_of(plane[k] + 1)], k);
+      to[2] = d.owner_of(plane[k] + 1);
+    for (int r : to) {
+      if (r < 0) continue;
+      if (r != me) {
+        pack(outgoing[r], k);
+        continue;
+      }
+      kept_records.add(pair_records, wall_records, large_records,
+                       static_cast<std::uint32_t>(kept.size()));
+      kept.push_back(k);
+    }
   }
   for (int r = 0; r < ranks; ++r)
-    if (r != comm.rank() && !outgoing[r].empty()) {
+    if (!outgoing[r].empty()) {
       d.traffic.bytes_sent += outgoing[r].size();
       ++d.traffic.messages_sent;
     }
@@ -349,72 +400,64 @@ void Engine::migrate_grains() {
   d.timed([&] { incoming = comm.exchange(outgoing); });
   outgoing.clear();
 
-  // The grains here, in the order they had (the global order), as one process holds them.
-  ParticleStore arrived;
-  std::vector<std::uint64_t> global;
-  std::vector<GrainActivity::Flag> awake;
-  // The arrival index of each record's grain.
-  std::vector<std::uint32_t> pair_holder, wall_holder, large_holder;
-  std::vector<PairRecord> pairs_in;
-  std::vector<WallRecord> walls_in, large_in;
-  for (const std::string& message : incoming) {
-    ByteReader r(message, kSubject);
-    while (!r.at_end()) {
+  // In rank order: every rank's grains come in the order they had, so what arrives is in the
+  // global order, as one process holds it.
+  for (int r = 0; r < ranks; ++r) {
+    if (r == me) {
+      const auto base = static_cast<std::uint32_t>(global.size());
+      arrived.append(p_.subset(kept));
+      for (std::uint32_t k : kept) {
+        global.push_back(d.global_offset + (k - d.owned_begin));
+        awake.push_back(activity_.awake[k]);
+      }
+      in.add(kept_records, base);
+      continue;
+    }
+    ByteReader reader(incoming[r], kSubject);
+    while (!reader.at_end()) {
       const auto index = static_cast<std::uint32_t>(global.size());
-      global.push_back(r.value<std::uint64_t>());
-      read_grain(r, arrived);
-      awake.push_back(r.value<GrainActivity::Flag>());
-      for (const PairRecord& record : r.vector<PairRecord>(1 << 20)) {
-        pairs_in.push_back(record);
-        pair_holder.push_back(index);
-      }
-      for (const WallRecord& record : r.vector<WallRecord>(1 << 20)) {
-        walls_in.push_back(record);
-        wall_holder.push_back(index);
-      }
-      for (const WallRecord& record : r.vector<WallRecord>(1 << 20)) {
-        large_in.push_back(record);
-        large_holder.push_back(index);
-      }
+      global.push_back(reader.value<std::uint64_t>());
+      read_grain(reader, arrived);
+      awake.push_back(reader.value<GrainActivity::Flag>());
+      const std::vector<PairRecord> pairs = reader.vector<PairRecord>(1 << 20);
+      const std::vector<WallRecord> walls = reader.vector<WallRecord>(1 << 20);
+      in.add(pairs, walls, reader.vector<WallRecord>(1 << 20), index);
     }
   }
   const auto n = static_cast<std::uint32_t>(global.size());
-  std::vector<std::uint32_t> by_global(n);
-  std::iota(by_global.begin(), by_global.end(), 0u);
-  std::sort(by_global.begin(), by_global.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return global[a] < global[b]; });
-  arrived.permute(by_global);
-  std::vector<std::uint32_t> index_of_arrival(n);
-  for (std::uint32_t k = 0; k < n; ++k) index_of_arrival[by_global[k]] = k;
+  // Each rank sends its grains in their order, and they are read rank by rank.
+  if (!std::is_sorted(global.begin(), global.end()))
+    throw std::logic_error("migrate_grains: the grains did not arrive in the global order");
   arrived.append(p_.subset(large_particle_indices()));  // the large particles stay
   p_ = std::move(arrived);
   grain_count_ = n;
   for (std::size_t q = 0; q < large_lists_.size(); ++q)
     large_lists_[q].owner = static_cast<std::uint32_t>(n + q);
   activity_.reset(n);
-  for (std::uint32_t k = 0; k < n; ++k) activity_.awake[k] = awake[by_global[k]];
+  activity_.awake = std::move(awake);
 
   // The contact history as the old lists the rebuild carries it from (indices: the order now).
   std::unordered_map<std::int64_t, std::uint32_t> index_of_id;
   index_of_id.reserve(n);
   for (std::uint32_t k = 0; k < n; ++k) index_of_id.emplace(p_.id[k], k);
   GrainPairList old;
-  for (std::size_t q = 0; q < pairs_in.size(); ++q) {
-    const auto partner = index_of_id.find(pairs_in[q].partner);
+  for (std::size_t q = 0; q < in.pairs.size(); ++q) {
+    const PairRecord& record = in.pairs[q];
+    const auto partner = index_of_id.find(record.partner);
     if (partner == index_of_id.end()) continue;  // not held here: no pair here can need it
-    old.owner.push_back(index_of_arrival[pair_holder[q]]);
+    old.owner.push_back(in.pair_holder[q]);
     old.partner.push_back(partner->second);
-    old.shear.push_back(pairs_in[q].shear);
-    if (rolling) old.rolling.push_back(pairs_in[q].rolling);
-    old.force.push_back(pairs_in[q].force);
-    old.overlap.push_back(pairs_in[q].overlap);
+    old.shear.push_back(record.shear);
+    if (rolling) old.rolling.push_back(record.rolling);
+    old.force.push_back(record.force);
+    old.overlap.push_back(record.overlap);
   }
   pairs_ = std::move(old);  // the rebuild's old list (it swaps it out before building)
   std::vector<ContactList*> walls_now, large_now;
   for (ContactList& list : wall_lists_) walls_now.push_back(&list);
   for (LargeList& list : large_lists_) large_now.push_back(&list);
-  lists_from_records(walls_now, walls_in, wall_holder, index_of_arrival);
-  lists_from_records(large_now, large_in, large_holder, index_of_arrival);
+  lists_from_records(walls_now, in.walls, in.wall_holder);
+  lists_from_records(large_now, in.large, in.large_holder);
 
   // The grid holds this rank's slab and the plane on either side.
   const std::int64_t first = d.first_of(comm.rank()), end = d.end_of(comm.rank());

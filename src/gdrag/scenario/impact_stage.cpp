@@ -18,13 +18,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Finds the projectile after grain sorting has moved it, checking the last index first.
+// Finds the projectile after grain sorting has moved it, checking the last index first (spread
+// over ranks, a rebuild may leave fewer particles here than that index).
 class ProjectileHandle {
  public:
   ProjectileHandle(const dem::Engine& engine, std::int64_t id)
       : engine_(engine), id_(id), index_(engine.index_of(id)) {}
   std::size_t index() {
-    if (engine_.particles().id[index_] != id_) index_ = engine_.index_of(id_);
+    const dem::ParticleStore& p = engine_.particles();
+    if (index_ >= p.size() || p.id[index_] != id_) index_ = engine_.index_of(id_);
     return index_;
   }
 
@@ -289,12 +291,12 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
       out.final_depth = context.bed.surface_z - (p.position[k].z() - r);
     }
     // A checkpoint that is due ends the run (the grains' velocities are then whole).
-    const bool look = (n & 63) == 0;
+    const bool look = n % kStepsBetweenLooks == 0;
     const bool due = checkpoints && !stop && look &&
                      std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
                          spec.output.checkpoint_interval;
     // An interrupt ends the run between steps; the loop below then throws. Spread over ranks,
-    // they agree every 64 steps (the stop itself is the same on every rank).
+    // they agree at each look (the stop itself is the same on every rank).
     const StopRequests mine{asked.checkpoint || due, interrupt_requested()};
     if (!engine.distributed())
       asked = mine;

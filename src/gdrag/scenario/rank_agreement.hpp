@@ -3,7 +3,14 @@
 // wall seconds, a stop that SIGTERM or SIGINT asks for. Spread over ranks, each rank may see
 // them at another step, yet all must stop at the same one; so at steps every rank checks, all
 // take the decision that any of them took. In one process they are as seen.
+#include <cstdint>
+
 namespace gdrag::scenario {
+
+// Steps between two looks at the clock and the signals (and, spread over ranks, agreements):
+// often enough that a run stops within a fraction of a second of SIGTERM, which matters under
+// mpirun, which kills the ranks one second after passing the signal on (docs/parallel.md).
+inline constexpr std::uint64_t kStepsBetweenLooks = 8;
 
 struct StopRequests {
   bool checkpoint = false;  // a periodic checkpoint is due

@@ -175,13 +175,13 @@ RunResult run_simulation(const SimulationSpec& spec, const RunOptions& options) 
     StopRequests asked;
     std::uint64_t n = 0;
     s += engine.run_watching(chunk, [&] {
-      const bool look = (++n & 63) == 0;
+      const bool look = ++n % kStepsBetweenLooks == 0;
       if (periodic && look &&
           std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
               spec.output.checkpoint_interval)
         asked.checkpoint = true;
       asked.interrupt = interrupt_requested();
-      // Spread over ranks, every rank stops at the same step: they agree every 64 steps.
+      // Spread over ranks, every rank stops at the same step: they agree at each look.
       if (world.distributed()) {
         if (!look) return false;
         asked = agreed(asked);
