@@ -146,6 +146,36 @@ TEST(SubprocessRunner, AFailingJobSaysHowAndWhereToLook) {
   EXPECT_THROW(missing.prepare_bed(plan.beds[0]), UserError);
 }
 
+// With --ranks, each Slurm job asks for that many tasks and its gdrag runs the job under
+// mpiexec (stand-ins for sbatch and squeue take the scripts; no cluster is needed).
+TEST(CampaignCommand, SlurmJobsWithRanksAskForTasksAndRunUnderMpiexec) {
+  if (!parallel::built_with_mpi()) GTEST_SKIP() << "built without MPI: --ranks is refused";
+  test::TempDir dir;
+  test_support::write_campaign(dir);
+  std::filesystem::create_directories(dir / "bin");
+  test::write_text(dir / "bin" / "sbatch",
+                   "#!/bin/sh\nfor a in \"$@\"; do last=\"$a\"; done\n"
+                   "cp \"$last\" \"$(dirname \"$0\")/submitted-$(basename \"$last\")\"\n"
+                   "echo 1234\n");
+  test::write_text(dir / "bin" / "squeue", "#!/bin/sh\nexit 0\n");
+  for (const char* tool : {"sbatch", "squeue"}) chmod((dir / "bin" / tool).c_str(), 0755);
+  const test::CommandResult submitted = test::run_shell(
+      fmt::format("PATH={}:$PATH {} campaign {} --scheduler slurm --ranks 2 --threads 3 --time 10",
+                  (dir / "bin").string(), GDRAG_BINARY, (dir / "campaign.toml").string()));
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
+  std::size_t scripts = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "bin")) {
+    if (entry.path().filename().string().rfind("submitted-", 0) != 0) continue;
+    const std::string script = test::read_text(entry.path());
+    EXPECT_THAT(script, HasSubstr("#SBATCH --ntasks=2\n#SBATCH --cpus-per-task=3"));
+    if (script.find("--job summary") == std::string::npos) {
+      EXPECT_THAT(script, HasSubstr("--threads 3 --ranks 2 --job")) << entry.path();
+    }
+    ++scripts;
+  }
+  EXPECT_GE(scripts, 2u) << submitted.output;  // a bed's job and its runs' array at least
+}
+
 TEST(CampaignCommand, ListsPendingRunsAndRefusesBadInput) {
   test::TempDir dir;
   test_support::write_campaign(dir);
