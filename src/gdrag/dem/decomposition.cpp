@@ -72,12 +72,6 @@ struct HeldRecords {
     append(walls, wall_holder, w, holder);
     append(large, large_holder, l, holder);
   }
-  // Another set whose holders count from `base` here.
-  void add(const HeldRecords& more, std::uint32_t base) {
-    extend(pairs, pair_holder, more.pairs, more.pair_holder, base);
-    extend(walls, wall_holder, more.walls, more.wall_holder, base);
-    extend(large, large_holder, more.large, more.large_holder, base);
-  }
 
  private:
   template <class Record>
@@ -85,13 +79,6 @@ struct HeldRecords {
                      const std::vector<Record>& records, std::uint32_t holder) {
     to.insert(to.end(), records.begin(), records.end());
     holders.insert(holders.end(), records.size(), holder);
-  }
-  template <class Record>
-  static void extend(std::vector<Record>& to, std::vector<std::uint32_t>& holders,
-                     const std::vector<Record>& records,
-                     const std::vector<std::uint32_t>& their_holders, std::uint32_t base) {
-    to.insert(to.end(), records.begin(), records.end());
-    for (std::uint32_t h : their_holders) holders.push_back(base + h);
   }
 };
 
@@ -350,6 +337,17 @@ void Engine::migrate_grains() {
   std::vector<const ContactList*> walls_before, large_before;
   for (const ContactList& list : wall_lists_) walls_before.push_back(&list);
   for (const LargeList& list : large_lists_) large_before.push_back(&list);
+  // The contacts of grain k's pair row (by partner id), its walls and its large particles.
+  auto take_records = [&](std::uint32_t k) {
+    pair_records.clear();
+    for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q)
+      if (pairs_.overlap[q] != 0)
+        pair_records.push_back({p_.id[pairs_.partner[q]], pairs_.shear[q],
+                                rolling ? pairs_.rolling[q] : Vec3::Zero(), pairs_.force[q],
+                                pairs_.overlap[q]});
+    list_records(walls_before, k, wall_records);
+    list_records(large_before, k, large_records);
+  };
   auto pack = [&](std::string& bytes, std::uint32_t k) {
     ByteWriter w(bytes);
     w.value<std::uint64_t>(d.global_offset + (k - d.owned_begin));
@@ -364,31 +362,21 @@ void Engine::migrate_grains() {
   ParticleStore arrived;
   std::vector<std::uint64_t> global;
   std::vector<GrainActivity::Flag> awake;
-  HeldRecords in, kept_records;
+  HeldRecords in;
   std::vector<std::uint32_t> kept;  // the owned grains that stay here, in order
   for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
-    pair_records.clear();
-    for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q)
-      if (pairs_.overlap[q] != 0)
-        pair_records.push_back({p_.id[pairs_.partner[q]], pairs_.shear[q],
-                                rolling ? pairs_.rolling[q] : Vec3::Zero(), pairs_.force[q],
-                                pairs_.overlap[q]});
-    list_records(walls_before, k, wall_records);
-    list_records(large_before, k, large_records);
     const int owner = d.owner_of(plane[k]);
     std::array<int, 3> to{owner, -1, -1};
     if (plane[k] > 0 && d.owner_of(plane[k] - 1) != owner) to[1] = d.owner_of(plane[k] - 1);
     if (plane[k] + 1 < planes && d.owner_of(plane[k] + 1) != owner)
       to[2] = d.owner_of(plane[k] + 1);
+    bool taken = false;
     for (int r : to) {
-      if (r < 0) continue;
-      if (r != me) {
-        pack(outgoing[r], k);
-        continue;
-      }
-      kept_records.add(pair_records, wall_records, large_records,
-                       static_cast<std::uint32_t>(kept.size()));
-      kept.push_back(k);
+      if (r == me) kept.push_back(k);
+      if (r < 0 || r == me) continue;
+      if (!taken) take_records(k);
+      taken = true;
+      pack(outgoing[r], k);
     }
   }
   for (int r = 0; r < ranks; ++r)
@@ -404,13 +392,14 @@ void Engine::migrate_grains() {
   // global order, as one process holds it.
   for (int r = 0; r < ranks; ++r) {
     if (r == me) {
-      const auto base = static_cast<std::uint32_t>(global.size());
       arrived.append(p_.subset(kept));
       for (std::uint32_t k : kept) {
+        take_records(k);
+        in.add(pair_records, wall_records, large_records,
+               static_cast<std::uint32_t>(global.size()));
         global.push_back(d.global_offset + (k - d.owned_begin));
         awake.push_back(activity_.awake[k]);
       }
-      in.add(kept_records, base);
       continue;
     }
     ByteReader reader(incoming[r], kSubject);

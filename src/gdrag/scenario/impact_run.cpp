@@ -377,8 +377,8 @@ BenchResult bench_impact(const ImpactSpec& spec,
   Progress quiet(Progress::Mode::off);
   std::vector<StageReport> stages;
   std::vector<std::filesystem::path> none;
+  // prepare_bed() leaves the engine spread over the ranks.
   PreparedBed bed = prepare_bed(spec, from_checkpoint, {}, quiet, stages, none);
-  spread(bed.engine);
   if (spec.projectile) launch_projectile(bed.engine, spec, bed.region);
   return bench_engine(bed.engine, steps, warmup);
 }

@@ -3,10 +3,8 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstring>
 #include <numeric>
 #include <optional>
