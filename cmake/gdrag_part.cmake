@@ -11,9 +11,11 @@ endfunction()
 
 # One GoogleTest executable per part; ctest sees every test case on its own. TIMEOUT (seconds)
 # replaces the preset's default for tests that wait on something outside (a scheduler);
-# FIXTURE names a CTest fixture every test case requires (one that starts that something).
+# FIXTURE names a CTest fixture every test case requires (one that starts that something);
+# PROCESSORS is how many cores each test case keeps busy (its mpiexec's ranks), so that ctest
+# runs nothing beside one that needs the whole machine.
 function(gdrag_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT;FIXTURE" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;FIXTURE;PROCESSORS" "SOURCES;DEPENDS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main GTest::gmock)
@@ -27,6 +29,9 @@ function(gdrag_add_test name)
   endif()
   if(ARG_FIXTURE)
     list(APPEND properties FIXTURES_REQUIRED ${ARG_FIXTURE})
+  endif()
+  if(ARG_PROCESSORS)
+    list(APPEND properties PROCESSORS ${ARG_PROCESSORS})
   endif()
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
