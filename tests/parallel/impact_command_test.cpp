@@ -2,7 +2,8 @@
 // projectile's flight through the slabs) gives one process's files byte for byte on 2, 3 and 4
 // ranks with 1 or 2 threads each; `gdrag prepare` on 2 ranks gives one process's bed, which a
 // run on 3 ranks hits as one process does; an impact stopped by SIGTERM on 3 ranks resumes as
-// one process; adaptive activity, not spread yet, is refused once.
+// one process; a deposited bed built in pieces steps as one process's; adaptive activity, not
+// spread yet, is refused once.
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -118,6 +119,29 @@ TEST(SpreadImpact, AnImpactStoppedOnThreeRanksResumesAsOneProcess) {
                                                    ref.config.string(), out.string()));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   test::expect_same_impact_outputs(ref.run, out, kFrames);
+}
+
+// `gdrag bench` of an impact config without a bed times the bed as deposited, built in pieces
+// (rank 0 places the grains and sends each rank its share): after the same steps it has one
+// process's contacts, and it says so once.
+TEST(SpreadImpact, BenchOfADepositedBedBuiltInPiecesStepsAsOneProcess) {
+  const Reference& ref = reference();
+  const std::string bench =
+      fmt::format("bench {} --steps 300 --warmup 50 --threads 1", ref.config.string());
+  const auto one = test::run_gdrag(bench);
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const auto spread = test::run_shell(mpiexec(3, bench));
+  ASSERT_EQ(spread.exit_code, 0) << spread.output;
+  EXPECT_EQ(occurrences(spread.output, "gdrag bench: 700 particles, 300 steps"), 1u)
+      << spread.output;
+  EXPECT_THAT(spread.output, HasSubstr("3 ranks × 1 threads"));
+  auto contacts = [](const std::string& output) {
+    const std::size_t end = output.find(" contacts at the end");
+    const std::size_t begin = output.rfind(' ', end - 1) + 1;
+    return output.substr(begin, end - begin);
+  };
+  ASSERT_NE(one.output.find(" contacts at the end"), std::string::npos) << one.output;
+  EXPECT_EQ(contacts(spread.output), contacts(one.output)) << spread.output << one.output;
 }
 
 TEST(SpreadImpact, AdaptiveActivityIsRefusedOnceBeforeAnyStep) {

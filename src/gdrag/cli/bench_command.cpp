@@ -32,33 +32,31 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--warmup", o->warmup, "Untimed steps first")->capture_default_str();
   command->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
   command->add_option("--from", o->from,
-                      "Impact configs: the bed checkpoint to start from (else it is prepared)");
+                      "Impact configs: the bed checkpoint to time, the projectile launched (else the "
+                      "bed as built, before it settles)");
   add_override_option(*command, o->overrides);
   set_action(
       *command,
       [o] {
         const io::ConfigDocument document = load_config(o->config, o->overrides);
         scenario::BenchResult r;
-        double dt = 0.0;
         if (scenario::is_impact_config(document)) {
           const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
           document.root().reject_unknown_keys();
           std::optional<std::filesystem::path> from;
           if (!o->from.empty()) from = o->from;
           r = scenario::bench_impact(spec, from, o->steps, o->warmup, o->threads);
-          dt = spec.simulation.engine.dt;
         } else {
           if (!o->from.empty()) fail("--from: '{}' is not an impact config", o->config);
           const scenario::SimulationSpec spec = scenario::read_simulation_spec(document);
           document.root().reject_unknown_keys();
           r = scenario::bench_simulation(spec, o->steps, o->warmup, o->threads);
-          dt = spec.engine.dt;
         }
         if (!parallel::Communicator::world().root()) return;  // rank 0 speaks for the run
         fmt::print(
             "gdrag bench: {} particles, {} steps after {} warm-up, {}{} threads, dt = {:.4g} s\n",
             r.particles, r.steps, o->warmup,
-            r.ranks > 1 ? fmt::format("{} ranks × ", r.ranks) : std::string(), r.threads, dt);
+            r.ranks > 1 ? fmt::format("{} ranks × ", r.ranks) : std::string(), r.threads, r.dt);
         fmt::print(
             "  {:.3f} s wall time; {} list rebuilds, {} large-list refreshes; {} steps drifted in "
             "the "

@@ -199,15 +199,93 @@ void read_entries(ByteReader& r, List& list) {
 
 }  // namespace
 
-void Engine::distribute(const parallel::Communicator& comm) {
+bool Engine::begin_spread(const parallel::Communicator& comm) {
   if (distributed()) fail("the engine is spread over ranks already");
   if (settings_.activity.adaptive()) fail("{}", kAdaptiveOverRanks);
   if (!settings_.sort_particles)
     fail("grains spread over ranks are kept in cell order: [neighbors] sort must stay true");
-  if (!comm.distributed()) return;  // one rank is one process: nothing to spread
+  if (!comm.distributed()) return false;  // one rank is one process: nothing to spread
   decomposition_ = Decomposition{};
   decomposition_.comm = &comm;
   decomposition_.first_plane.assign(comm.size() + 1, 0);
+  return true;
+}
+
+Engine Engine::spread_from(ParticleStore whole, std::vector<Wall> walls, MaterialTable materials,
+                           EngineSettings settings, const parallel::Communicator& comm) {
+  if (!comm.distributed()) return Engine(std::move(whole), walls, materials, settings);
+  // What the engine of the whole would take from all its particles, found at rank 0: the
+  // smallest radius (which particles are large; the default skin), the largest, and the one
+  // material of the grains if they share one.
+  struct Whole {
+    double smallest = 1.0, largest = 0.0;
+    std::int32_t shared_material = -1;  // none
+    std::uint8_t has_large = 0;
+  } facts;
+  if (comm.root() && whole.size() > 0) {
+    facts.smallest = *std::min_element(whole.radius.begin(), whole.radius.end());
+    facts.largest = *std::max_element(whole.radius.begin(), whole.radius.end());
+    facts.has_large = facts.largest > settings.large_ratio * facts.smallest;
+    const bool shared = std::all_of(whole.material.begin(), whole.material.end(),
+                                    [&](MaterialId m) { return m == whole.material[0]; });
+    if (shared) facts.shared_material = static_cast<std::int32_t>(whole.material[0]);
+  }
+  facts = comm.broadcast_value(facts);
+  if (facts.has_large) {  // rare (a bed of grains only is the rule): built whole everywhere
+    std::string bytes;
+    if (comm.root()) {
+      ByteWriter w(bytes);
+      for (std::uint32_t k = 0; k < whole.size(); ++k) write_grain(w, whole, k);
+    }
+    bytes = comm.broadcast(std::move(bytes));
+    if (!comm.root()) {
+      ByteReader r(bytes, kSubject);
+      while (!r.at_end()) read_grain(r, whole);
+    }
+    Engine engine(std::move(whole), walls, materials, settings);
+    engine.distribute(comm);
+    return engine;
+  }
+  if (settings.skin <= 0) settings.skin = 0.2 * facts.smallest;  // as the whole would have it
+  // Rank r's piece: the grains [n r / R, n (r + 1) / R).
+  const auto ranks = static_cast<std::uint64_t>(comm.size());
+  const std::uint64_t n = comm.root() ? whole.size() : 0;
+  std::vector<std::string> outgoing(ranks);
+  ParticleStore piece;
+  if (comm.root()) {
+    for (std::uint64_t r = 1; r < ranks; ++r) {
+      ByteWriter w(outgoing[r]);
+      for (std::uint64_t k = n * r / ranks; k < n * (r + 1) / ranks; ++k)
+        write_grain(w, whole, static_cast<std::uint32_t>(k));
+    }
+    std::vector<std::uint32_t> first(n / ranks);
+    std::iota(first.begin(), first.end(), 0u);
+    piece = whole.subset(first);
+    whole = ParticleStore{};
+  }
+  const std::vector<std::string> incoming = comm.exchange(outgoing);
+  outgoing.clear();
+  if (!comm.root()) {
+    ByteReader r(incoming[0], kSubject);
+    while (!r.at_end()) read_grain(r, piece);
+  }
+  Engine engine(std::move(piece), std::move(walls), std::move(materials), settings);
+  engine.smallest_radius_ = facts.smallest;
+  engine.largest_grain_radius_ = facts.largest;
+  engine.grain_material_ = facts.shared_material < 0
+                               ? std::nullopt
+                               : std::optional<MaterialId>(
+                                     static_cast<MaterialId>(facts.shared_material));
+  engine.begin_spread(comm);
+  Decomposition& d = engine.decomposition_;
+  d.owned_begin = 0;
+  d.owned_end = engine.grain_count_;
+  d.global_offset = comm.exclusive_sum(engine.grain_count_);
+  return engine;
+}
+
+void Engine::distribute(const parallel::Communicator& comm) {
+  if (!begin_spread(comm)) return;
   if (initialized_ && grid_.built()) {
     keep_own_slab();
     return;
@@ -582,10 +660,27 @@ ParticleStore Engine::gather_particles() const {
 std::optional<Engine> Engine::assembled() const {
   if (!distributed()) throw std::logic_error("assembled() of an engine on one process");
   const Decomposition& d = decomposition_;
-  if (!d.split()) {  // not stepped since it was spread: rank 0 holds it whole
+  if (!d.split()) {  // not stepped since it was spread: no lists yet, the grains in pieces
+    std::string mine;
+    ByteWriter w(mine);
+    for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) w.value(activity_.awake[k]);
+    const std::vector<std::string> parts = d.comm->gather(mine);
+    ParticleStore all = gather_particles();
     if (!d.comm->root()) return std::nullopt;
     Engine whole = *this;
     whole.decomposition_ = Decomposition{};
+    whole.grain_count_ = static_cast<std::uint32_t>(all.size() - large_lists_.size());
+    whole.p_ = std::move(all);
+    whole.activity_.reset(whole.grain_count_);
+    whole.activity_.awake.clear();
+    for (const std::string& part : parts) {
+      ByteReader r(part, kSubject);
+      while (!r.at_end()) whole.activity_.awake.push_back(r.value<GrainActivity::Flag>());
+    }
+    whole.pairs_ = GrainPairList{};
+    whole.pairs_.row_start.assign(whole.grain_count_ + 1, 0);
+    for (std::size_t q = 0; q < large_lists_.size(); ++q)
+      whole.large_lists_[q].owner = whole.grain_count_ + static_cast<std::uint32_t>(q);
     return whole;
   }
   const bool rolling = settings_.rolling == RollingModel::epsd;

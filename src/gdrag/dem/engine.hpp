@@ -122,6 +122,15 @@ class Engine {
   // as its last rebuild left it). Large particles are on every rank. Not yet for adaptive
   // activity.
   void distribute(const parallel::Communicator& comm);
+  // An engine built spread: rank 0 passes every particle (`whole`, in the input order), the
+  // other ranks an empty store. Each rank is sent its piece of the grains (consecutive in that
+  // order, rank by rank) and holds that alone; the first step's rebuild sends each grain to the
+  // rank that owns it, as for an engine spread by distribute(), with the same bits. So a bed of
+  // millions of grains never sits whole in every rank's memory. Particles too large to be
+  // grains (large_ratio) would be on every rank: with any of them, every rank builds the whole
+  // engine and distribute()s it. One process: the engine of `whole`.
+  static Engine spread_from(ParticleStore whole, std::vector<Wall> walls, MaterialTable materials,
+                            EngineSettings settings, const parallel::Communicator& comm);
   bool distributed() const { return decomposition_.active(); }
   // The grains this rank owns are [owned_begin(), owned_end()); the others here are ghosts
   // (copies of a neighbor's). One process owns every grain.
@@ -220,6 +229,8 @@ class Engine {
   // owned range and the ghost exchange after the sort, and each step's ghost update.
   void migrate_grains();
   void find_owned_and_neighbors();
+  // The checks and the empty decomposition of both ways to spread; false on one process.
+  bool begin_spread(const parallel::Communicator& comm);
   // distribute() of an engine that has its lists: each rank keeps its slab's piece of them.
   void keep_own_slab();
   void update_ghosts();

@@ -1,5 +1,6 @@
 #include "gdrag/parallel/communicator.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -33,6 +34,27 @@ bool launched_by_mpi() {
 
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI failed in ") + what);
+}
+
+// MPI counts are ints: a message of more than this many bytes goes in parts (a spread bed of
+// ten million grains sends pieces of about a gigabyte, its snapshots gather two).
+constexpr std::uint64_t kChunk = std::uint64_t{1} << 30;
+
+enum class Direction { send, receive };
+// Posts the nonblocking sends or receives of `size` bytes at `data` to or from `peer`, one per
+// chunk (tagged by its number, so that the parts pair up in order whatever the sizes).
+void post_in_chunks(char* data, std::uint64_t size, int peer, Direction direction,
+                    std::vector<MPI_Request>& requests) {
+  int tag = 0;
+  for (std::uint64_t at = 0; at < size; at += kChunk, ++tag) {
+    const int count = static_cast<int>(std::min(kChunk, size - at));
+    MPI_Request& request = requests.emplace_back();
+    if (direction == Direction::send)
+      check(MPI_Isend(data + at, count, MPI_BYTE, peer, tag, MPI_COMM_WORLD, &request), "a send");
+    else
+      check(MPI_Irecv(data + at, count, MPI_BYTE, peer, tag, MPI_COMM_WORLD, &request),
+            "a receive");
+  }
 }
 #endif
 
@@ -103,30 +125,25 @@ std::uint64_t Communicator::exclusive_sum(std::uint64_t value) const {
 std::vector<std::string> Communicator::exchange(const std::vector<std::string>& outgoing) const {
   if (!distributed()) return outgoing;
   const int n = size_;
-  // Counts first, then the bytes; a message over 2 GiB would need MPI's large-count calls.
-  std::vector<int> send_counts(n), receive_counts(n), send_offsets(n + 1, 0),
-      receive_offsets(n + 1, 0);
-  for (int r = 0; r < n; ++r) {
-    if (outgoing[r].size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) / 2)
-      throw std::runtime_error("a message between ranks exceeds 1 GiB");
-    send_counts[r] = static_cast<int>(outgoing[r].size());
-  }
-  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT,
+  std::vector<std::uint64_t> send_sizes(n), receive_sizes(n);
+  for (int r = 0; r < n; ++r) send_sizes[r] = outgoing[r].size();
+  check(MPI_Alltoall(send_sizes.data(), 1, MPI_UINT64_T, receive_sizes.data(), 1, MPI_UINT64_T,
                      MPI_COMM_WORLD),
         "an exchange of sizes");
-  std::string send;
-  for (int r = 0; r < n; ++r) {
-    send_offsets[r + 1] = send_offsets[r] + send_counts[r];
-    receive_offsets[r + 1] = receive_offsets[r] + receive_counts[r];
-    send += outgoing[r];
-  }
-  std::string receive(static_cast<std::size_t>(receive_offsets[n]), '\0');
-  check(
-      MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_BYTE, receive.data(),
-                    receive_counts.data(), receive_offsets.data(), MPI_BYTE, MPI_COMM_WORLD),
-      "an exchange");
   std::vector<std::string> incoming(n);
-  for (int r = 0; r < n; ++r) incoming[r] = receive.substr(receive_offsets[r], receive_counts[r]);
+  std::vector<MPI_Request> requests;
+  for (int r = 0; r < n; ++r) {
+    if (r == rank_) {
+      incoming[r] = outgoing[r];
+      continue;
+    }
+    incoming[r].resize(receive_sizes[r]);
+    post_in_chunks(incoming[r].data(), receive_sizes[r], r, Direction::receive, requests);
+    post_in_chunks(const_cast<char*>(outgoing[r].data()), send_sizes[r], r, Direction::send,
+                   requests);
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+        "an exchange");
   return incoming;
 }
 
@@ -149,21 +166,24 @@ void Communicator::swap_with(std::span<const int> peers,
 std::vector<std::string> Communicator::gather(const std::string& mine) const {
   if (!distributed()) return {mine};
   const int n = size_;
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(root() ? n : 0), offsets(root() ? n + 1 : 0, 0);
-  check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD),
+  std::uint64_t size = mine.size();
+  std::vector<std::uint64_t> sizes(root() ? n : 0);
+  check(MPI_Gather(&size, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD),
         "a gather of sizes");
-  std::string all;
-  if (root()) {
-    for (int r = 0; r < n; ++r) offsets[r + 1] = offsets[r] + counts[r];
-    all.resize(static_cast<std::size_t>(offsets[n]));
-  }
-  check(MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), offsets.data(),
-                    MPI_BYTE, 0, MPI_COMM_WORLD),
-        "a gather");
+  std::vector<MPI_Request> requests;
   std::vector<std::string> parts;
-  if (root())
-    for (int r = 0; r < n; ++r) parts.push_back(all.substr(offsets[r], counts[r]));
+  if (root()) {
+    parts.resize(n);
+    parts[0] = mine;
+    for (int r = 1; r < n; ++r) {
+      parts[r].resize(sizes[r]);
+      post_in_chunks(parts[r].data(), sizes[r], r, Direction::receive, requests);
+    }
+  } else {
+    post_in_chunks(const_cast<char*>(mine.data()), size, 0, Direction::send, requests);
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+        "a gather");
   return parts;
 }
 
@@ -189,8 +209,10 @@ std::string Communicator::broadcast(std::string bytes) const {
   std::uint64_t size = bytes.size();
   check(MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "a broadcast of a size");
   bytes.resize(size);
-  check(MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD),
-        "a broadcast");
+  for (std::uint64_t at = 0; at < size; at += kChunk)
+    check(MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kChunk, size - at)), MPI_BYTE, 0,
+                    MPI_COMM_WORLD),
+          "a broadcast");
   return bytes;
 }
 

@@ -38,7 +38,9 @@ StageReport stage_from_json(const io::Json& json);
 
 // The engine of a freshly built bed (deposited or read from a file), under the preparation
 // gravity. The deposition uses the spec's seed. A packing file may overlap by up to
-// kSettledOverlap; `deepest`, if given, receives its deepest overlap.
+// kSettledOverlap; `deepest`, if given, receives its deepest overlap. Launched on several
+// ranks, rank 0 builds the bed and the engine comes back spread, each rank holding its piece
+// (Engine::spread_from); every rank calls it.
 dem::Engine build_bed(const ImpactSpec& spec, InitialOverlap* deepest = nullptr);
 
 // A bed stage's checkpoints. With interval > 0 (wall seconds), write(engine, state) is called

@@ -106,8 +106,9 @@ std::filesystem::path checkpoint_source(const ImpactSpec& spec,
   return {};
 }
 
-// Launched on several ranks, the engine spreads over them before it takes a step (each rank
-// has built or loaded the whole bed); the stages then see one process's bits.
+// Launched on several ranks, the engine spreads over them before it takes a step (a loaded
+// bed is whole on every rank; a built one comes spread); the stages then see one process's
+// bits.
 void spread(dem::Engine& engine) {
   const parallel::Communicator& world = parallel::Communicator::world();
   if (world.distributed() && !engine.distributed()) engine.distribute(world);
@@ -374,6 +375,15 @@ BenchResult bench_impact(const ImpactSpec& spec,
                          const std::optional<std::filesystem::path>& from_checkpoint,
                          std::uint64_t steps, std::uint64_t warmup, int threads) {
   use_threads(threads);
+  if (checkpoint_source(spec, from_checkpoint).empty()) {
+    // No prepared bed: the bed as built, under the preparation gravity at the preparation
+    // step (the settling's first steps). A bed of millions of grains is timed so without the
+    // hours its preparation takes.
+    dem::Engine engine = build_bed(spec);
+    engine.set_time_step(spec.preparation_dt.value_or(spec.simulation.engine.dt));
+    spread(engine);
+    return bench_engine(engine, steps, warmup);
+  }
   Progress quiet(Progress::Mode::off);
   std::vector<StageReport> stages;
   std::vector<std::filesystem::path> none;

@@ -38,8 +38,9 @@ struct ImpactRunResult {
 
 ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& options);
 
-// `gdrag bench` of an impact config: prepares the bed (from the checkpoint when given), launches
-// the projectile, runs `warmup` steps untimed, then times `steps`.
+// `gdrag bench` of an impact config: from a bed checkpoint (given, or the config's), the bed
+// with the projectile launched; without one, the bed as built (deposited or read from its
+// file) under the preparation gravity. Runs `warmup` steps untimed, then times `steps`.
 BenchResult bench_impact(const ImpactSpec& spec,
                          const std::optional<std::filesystem::path>& from_checkpoint,
                          std::uint64_t steps, std::uint64_t warmup, int threads);

@@ -82,6 +82,7 @@ BenchResult bench_engine(dem::Engine& engine, std::uint64_t steps, std::uint64_t
     }
   }
   result.ranks = world.size();
+  result.dt = engine.settings().dt;
   result.particles = engine.total_particles();
   result.steps = steps;
   result.particle_steps_per_second =

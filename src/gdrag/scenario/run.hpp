@@ -37,6 +37,7 @@ struct BenchResult {
   std::uint64_t steps = 0;
   int threads = 0;  // per rank
   int ranks = 1;
+  double dt = 0.0;         // the time step timed
   double wall_time = 0.0;  // spread over ranks: the slowest rank's
   double particle_steps_per_second = 0.0;
   dem::NeighborStats neighbors;
