@@ -36,6 +36,24 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text.replace(at, from.size(), to);
 }
 
+// The impact configs the project ships read without a refused key; the ten-million-grain bed
+// is the full-scale one in a bin 2.9 times as wide and deep.
+TEST(ImpactConfig, TheShippedImpactConfigsRead) {
+  const std::filesystem::path examples = std::filesystem::path(GDRAG_SOURCE_DIR) / "examples";
+  for (const char* name :
+       {"demo.toml", "paper/full-scale-microgravity.toml", "scale/ten-million.toml"}) {
+    SCOPED_TRACE(name);
+    const io::ConfigDocument document = io::ConfigDocument::load(examples / name);
+    const ImpactSpec spec = read_impact_spec(document);
+    EXPECT_NO_THROW(document.root().reject_unknown_keys());
+    ASSERT_TRUE(spec.bed.deposition.count.has_value());
+  }
+  const io::ConfigDocument ten = io::ConfigDocument::load(examples / "scale/ten-million.toml");
+  const ImpactSpec spec = read_impact_spec(ten);
+  EXPECT_EQ(*spec.bed.deposition.count, 10'000'000u);
+  EXPECT_DOUBLE_EQ(spec.bed.deposition.container_radius, 0.45);
+}
+
 TEST(ImpactConfig, ReadsPresetsWithOverrides) {
   const std::string toml =
       replaced(test::small_impact_toml({}), "name = \"epp\"", "name = \"epp\"\nfriction = 0.3");
