@@ -212,6 +212,8 @@ TEST(Decomposition, CutPlanesSharesTheGrainsAndLeavesSlabsEmptyOnlyWhenPlanesRun
   EXPECT_EQ(even, (std::vector<std::int64_t>{0, 2, 4}));
   const std::vector<std::int64_t> skewed = dem::cut_planes({1, 1, 1, 30}, 2);
   EXPECT_EQ(skewed, (std::vector<std::int64_t>{0, 3, 4}));
+  const std::vector<std::int64_t> empty_first = dem::cut_planes({0, 0, 4, 4}, 2);
+  EXPECT_EQ(empty_first, (std::vector<std::int64_t>{0, 3, 4}));
   const std::vector<std::int64_t> few = dem::cut_planes({5, 5}, 3);
   EXPECT_EQ(few.front(), 0);
   EXPECT_EQ(few.back(), 2);

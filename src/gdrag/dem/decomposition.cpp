@@ -35,11 +35,14 @@ std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& grains_pe
   std::int64_t plane = 0;
   std::int64_t before = 0;  // grains in the planes before `plane`
   for (int r = 1; r < ranks; ++r) {
-    // Cut where the grains before come nearest r/ranks of all (in units of 1/ranks: exact).
+    // Cut where the grains before come nearest r/ranks of all (in units of 1/ranks: exact),
+    // past any empty planes there (else empty planes at the start would leave slabs empty).
     const std::int64_t target = total * r;
     auto distance = [&](std::int64_t grains) { return std::abs(grains * ranks - target); };
     while (plane < planes &&
-           distance(before + static_cast<std::int64_t>(grains_per_plane[plane])) < distance(before))
+           (grains_per_plane[plane] == 0 ||
+            distance(before + static_cast<std::int64_t>(grains_per_plane[plane])) <
+                distance(before)))
       before += static_cast<std::int64_t>(grains_per_plane[plane++]);
     first[r] = plane;
   }

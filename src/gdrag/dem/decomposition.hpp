@@ -92,8 +92,8 @@ std::vector<std::vector<T>> gather_in_rank_order(const parallel::Communicator& c
 }
 
 // Cuts the planes into `ranks` consecutive slabs of about equal grains: rank r's slab starts
-// where the grains before it come nearest to r/ranks of all of them. With few planes or grains
-// piled in one plane, some slabs are empty.
+// where the grains before it come nearest to r/ranks of all of them, empty planes going to the
+// slab before. With few planes or grains piled in one plane, some slabs are empty.
 std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& grains_per_plane, int ranks);
 
 }  // namespace gdrag::dem
