@@ -1,9 +1,11 @@
 // The committed results of the paper's campaign (docs/paper-campaign/), of the gravity sweep
 // (docs/gravities/), of the sensitivity study (docs/sensitivity/) and of the campaign in adaptive
-// mode (docs/activity/campaign/) are what `gdrag summarize` makes of the committed runs today. A
+// mode (docs/activity/campaign/) are what `gdrag summarize` makes of the committed runs today,
+// and the calibration's (docs/calibration/) what `gdrag calibrate --report` makes of its. A
 // change to the analysis that moves any number of a table fails here until the table is made again
 // with the command in that folder's README.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <regex>
@@ -102,6 +104,37 @@ TEST(CommittedResults, SummarizeRebuildsTheSensitivityStudysTables) {
 // The paper's campaign run again in adaptive mode (docs/activity/campaign/).
 TEST(CommittedResults, SummarizeRebuildsTheAdaptiveCampaignsTables) {
   expect_summarize_rebuilds("docs/activity/campaign", "docs/activity/campaign/runs/*");
+}
+
+// The full-scale calibration's tables (docs/calibration/) are what `gdrag calibrate --report`
+// makes of its archived runs alone. They name the base config and the runs relative to where
+// they are.
+TEST(CommittedResults, CalibrateReportRebuildsTheCalibrationsTables) {
+  const std::filesystem::path committed = test::source_dir() / "docs/calibration";
+  test::TempDir dir;
+  const std::filesystem::path out = dir / "out";
+  const auto result = test::run_gdrag(
+      "calibrate '" + (test::source_dir() / "examples/paper/calibration.toml").string() +
+      "' --report --archived '" + (committed / "runs").string() + "' --out '" + out.string() +
+      "'");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string base = "examples/paper/full-scale-microgravity.toml";
+  const std::array<std::pair<std::string, std::string>, 2> moved{{
+      {std::filesystem::relative(test::source_dir() / base, out).string(), "../../" + base},
+      {std::filesystem::relative(committed / "runs", out).string(), "runs"},
+  }};
+  for (const char* name : {"calibration.json", "misfit.csv", "misfit.md", "calibrated.toml"}) {
+    std::string made = test::read_text(out / name);
+    for (const auto& [there, here] : moved)
+      for (std::size_t at = made.find(there); at != std::string::npos; at = made.find(there, at))
+        made.replace(at, there.size(), here);
+    const std::string expected = test::read_text(committed / name);
+#ifdef __clang__
+    expect_same_text_and_close_numbers(made, expected, 1e-4, name);  // see above
+#else
+    EXPECT_EQ(made, expected) << name;
+#endif
+  }
 }
 
 }  // namespace
