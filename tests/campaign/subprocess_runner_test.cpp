@@ -189,6 +189,12 @@ TEST(CampaignCommand, ListsPendingRunsAndRefusesBadInput) {
   EXPECT_THAT(list.output, HasSubstr("are not prepared yet"));
   const test::CommandResult beds = test::run_gdrag("campaign " + file + " --list-beds");
   EXPECT_EQ(std::count(beds.output.begin(), beds.output.end(), '\n'), 4) << beds.output;
+  if (parallel::built_with_mpi()) {  // on ranks, each line as the runner would start it
+    const test::CommandResult spread =
+        test::run_gdrag("campaign " + file + " --list-beds --ranks 3");
+    ASSERT_EQ(spread.exit_code, 0) << spread.output;
+    EXPECT_EQ(spread.output.rfind("mpiexec -n 3 ", 0), 0u) << spread.output;
+  }
 
   std::filesystem::remove(dir / "impact.toml");
   const test::CommandResult no_base = test::run_gdrag("campaign " + file);

@@ -234,21 +234,30 @@ void execute_job(const CampaignPlan& plan, CampaignRunner& runner, const std::st
   }
 }
 
-PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesystem::path& exe) {
+// A listed command line, as the runner would start it.
+std::string listed(const std::filesystem::path& exe, const std::vector<std::string>& arguments,
+                   int ranks) {
+  const std::string line = command_line(exe, arguments);
+  return ranks > 1 ? fmt::format("mpiexec -n {} {}", ranks, line) : line;
+}
+
+PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesystem::path& exe,
+                                  int ranks) {
   for (const RunJob& run : plan.runs) check_settings(run.dir / "run.json", run.labels);
   PendingCommands pending;
   std::vector<bool> missing(plan.beds.size(), false);
   for (const RunJob& run : plan.runs) {
     if (is_finished(run)) continue;
     write_run_labels(run);
-    pending.lines.push_back(command_line(exe, run_arguments(run)));
+    pending.lines.push_back(listed(exe, run_arguments(run), ranks));
     if (!is_prepared(plan.beds[run.bed_job])) missing[run.bed_job] = true;
   }
   pending.beds_missing = static_cast<std::size_t>(std::count(missing.begin(), missing.end(), true));
   return pending;
 }
 
-PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe) {
+PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe,
+                                  int ranks) {
   for (const BedJob& bed : plan.beds) check_settings(bed.dir / "bed.json", bed.settings);
   const std::vector<bool> needed = beds_needed(plan, pending_runs(plan));
   PendingCommands pending;
@@ -256,7 +265,7 @@ PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesyste
     const BedJob& bed = plan.beds[i];
     if (is_prepared(bed) || !needed[i]) continue;
     write_bed_settings(bed);
-    pending.lines.push_back(command_line(exe, prepare_arguments(bed)));
+    pending.lines.push_back(listed(exe, prepare_arguments(bed), ranks));
     ++pending.beds_missing;
   }
   return pending;

@@ -39,10 +39,12 @@ struct PendingCommands {
   std::size_t beds_missing = 0;  // beds the listed runs need that are not prepared yet
 };
 
-// --list: one command line per pending run. Each run's folder gets its run.json now, so that the
-// labels are there whoever runs the line.
-PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesystem::path& exe);
+// --list: one command line per pending run (under `mpiexec -n RANKS` for more than one rank).
+// Each run's folder gets its run.json now, so that the labels are there whoever runs the line.
+PendingCommands list_pending_runs(const CampaignPlan& plan, const std::filesystem::path& exe,
+                                  int ranks = 1);
 // --list-beds: one command line per bed not prepared yet that a pending run needs.
-PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe);
+PendingCommands list_pending_beds(const CampaignPlan& plan, const std::filesystem::path& exe,
+                                  int ranks = 1);
 
 }  // namespace gdrag::campaign
