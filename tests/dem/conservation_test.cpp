@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "gdrag/dem/force_blocks.hpp"
+
 #include "dem/dem_test_support.hpp"
 
 namespace gdrag {
@@ -132,6 +134,29 @@ TEST(Determinism, WhereTheForceBlocksAreCutChangesNoBit) {
     EXPECT_TRUE(run_with(grains, threads) == standard)
         << grains << " grains per block on " << threads << " threads";
   omp_set_num_threads(omp_get_num_procs());
+}
+
+// The measured work that a spread engine cuts its slabs by: each block's time since the last
+// split, shared evenly by its grains, and forgotten at the next split.
+TEST(ForceBlocksTest, EachGrainCarriesItsBlocksTimeUntilTheNextSplit) {
+  dem::GrainPairList pairs;
+  pairs.row_start.assign(301, 0);  // 300 grains without pairs
+  dem::ForceBlocks blocks;
+  blocks.set_grains_per_block(100);
+  blocks.split(pairs, 300);
+  ASSERT_EQ(blocks.count(), 3u);
+  EXPECT_EQ(blocks.grain_seconds(300), std::vector<double>(300, 0.0));
+  blocks.add_seconds(1, 2.0);
+  blocks.add_seconds(1, 1.0);
+  const std::vector<double> seconds = blocks.grain_seconds(300);
+  for (std::uint32_t k = 0; k < 300; ++k)
+    EXPECT_DOUBLE_EQ(seconds[k], blocks.block_of(k) == 1 ? 3.0 / (blocks.end(1) - blocks.begin(1))
+                                                         : 0.0)
+        << k;
+  blocks.balance(1, 1, pairs, dem::GrainActivity{});  // a balance keeps them
+  EXPECT_EQ(blocks.grain_seconds(300), seconds);
+  blocks.split(pairs, 300);
+  EXPECT_EQ(blocks.grain_seconds(300), std::vector<double>(300, 0.0));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -25,25 +26,25 @@ int Decomposition::owner_of(std::int64_t plane) const {
   return static_cast<int>(after - first_plane.begin()) - 1;
 }
 
-std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& grains_per_plane,
+std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& work_per_plane,
                                      int ranks) {
-  const auto planes = static_cast<std::int64_t>(grains_per_plane.size());
+  const auto planes = static_cast<std::int64_t>(work_per_plane.size());
   const auto total = static_cast<std::int64_t>(
-      std::accumulate(grains_per_plane.begin(), grains_per_plane.end(), std::uint64_t{0}));
+      std::accumulate(work_per_plane.begin(), work_per_plane.end(), std::uint64_t{0}));
   std::vector<std::int64_t> first(ranks + 1, planes);
   first[0] = 0;
   std::int64_t plane = 0;
-  std::int64_t before = 0;  // grains in the planes before `plane`
+  std::int64_t before = 0;  // the work of the planes before `plane`
   for (int r = 1; r < ranks; ++r) {
-    // Cut where the grains before come nearest r/ranks of all (in units of 1/ranks: exact),
+    // Cut where the work before comes nearest r/ranks of all (in units of 1/ranks: exact),
     // past any empty planes there (else empty planes at the start would leave slabs empty).
     const std::int64_t target = total * r;
-    auto distance = [&](std::int64_t grains) { return std::abs(grains * ranks - target); };
+    auto distance = [&](std::int64_t work) { return std::abs(work * ranks - target); };
     while (plane < planes &&
-           (grains_per_plane[plane] == 0 ||
-            distance(before + static_cast<std::int64_t>(grains_per_plane[plane])) <
+           (work_per_plane[plane] == 0 ||
+            distance(before + static_cast<std::int64_t>(work_per_plane[plane])) <
                 distance(before)))
-      before += static_cast<std::int64_t>(grains_per_plane[plane++]);
+      before += static_cast<std::int64_t>(work_per_plane[plane++]);
     first[r] = plane;
   }
   return first;
@@ -396,16 +397,26 @@ void Engine::migrate_grains() {
   grid_.shape(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2]), total, largest_grain_radius_,
               settings_.skin);
 
-  // The slabs, from the grains in each plane.
+  // The slabs share the work measured since the last rebuild: the time each owned grain's
+  // force block took, in nanoseconds, summed by plane over the ranks (an integer sum: every
+  // rank cuts alike). An impact's work sits around the projectile, and slabs of equal grains
+  // left the ranks whose slab it crossed a fifth more to do. Before anything is measured (the
+  // first steps, a loaded checkpoint's), the grains. Where the cuts fall changes no bit.
   const std::int64_t planes = grid_.planes();
+  const std::vector<double> seconds = blocks_.grain_seconds(grain_count_);
   std::vector<std::int64_t> plane(grain_count_);
-  std::vector<std::uint64_t> per_plane(planes, 0);
+  std::vector<std::uint64_t> per_plane(2 * planes, 0);  // grains, then nanoseconds
   for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
     plane[k] = grid_.plane_of(p_.position[k]);
     ++per_plane[plane[k]];
+    per_plane[planes + plane[k]] += static_cast<std::uint64_t>(std::llround(1e9 * seconds[k]));
   }
   d.timed([&] { comm.sum(per_plane); });
-  d.first_plane = cut_planes(per_plane, ranks);
+  const std::vector<std::uint64_t> grains(per_plane.begin(), per_plane.begin() + planes),
+      nanoseconds(per_plane.begin() + planes, per_plane.end());
+  const bool measured = std::any_of(nanoseconds.begin(), nanoseconds.end(),
+                                    [](std::uint64_t ns) { return ns > 0; });
+  d.first_plane = cut_planes(measured ? nanoseconds : grains, ranks);
 
   // Each owned grain goes to the rank that owns its plane and, as a ghost, to the ranks whose
   // slabs its plane borders, with the contacts of its pair row and its walls. Those that stay

@@ -91,9 +91,10 @@ std::vector<std::vector<T>> gather_in_rank_order(const parallel::Communicator& c
   return all;
 }
 
-// Cuts the planes into `ranks` consecutive slabs of about equal grains: rank r's slab starts
-// where the grains before it come nearest to r/ranks of all of them, empty planes going to the
-// slab before. With few planes or grains piled in one plane, some slabs are empty.
-std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& grains_per_plane, int ranks);
+// Cuts the planes into `ranks` consecutive slabs of about equal work (grains, or measured
+// nanoseconds): rank r's slab starts where the work before it comes nearest to r/ranks of all
+// of it, empty planes going to the slab before. With few planes or work piled in one plane,
+// some slabs are empty.
+std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& work_per_plane, int ranks);
 
 }  // namespace gdrag::dem

@@ -39,6 +39,7 @@ void ForceBlocks::split(const GrainPairList& pairs, std::uint32_t grains) {
   // The old blocks' times, spread by shared grains.
   const std::uint32_t blocks = count();
   seconds_.assign(blocks, 0.0);
+  seconds_since_split_.assign(blocks, 0.0);
   if (old_seconds.size() + 1 != old_start.size()) return;
   std::uint32_t o = 0;
   for (std::uint32_t b = 0; b < blocks; ++b) {
@@ -50,6 +51,17 @@ void ForceBlocks::split(const GrainPairList& pairs, std::uint32_t grains) {
       if (size > 0) seconds_[b] += old_seconds[q] * shared / size;
     }
   }
+}
+
+std::vector<double> ForceBlocks::grain_seconds(std::uint32_t grains) const {
+  std::vector<double> seconds(grains, 0.0);
+  if (seconds_since_split_.size() != count()) return seconds;
+  for (std::uint32_t b = 0; b < count(); ++b) {
+    const std::uint32_t first = std::min(start_[b], grains), end = std::min(start_[b + 1], grains);
+    const double each = seconds_since_split_[b] / std::max<std::uint32_t>(end - first, 1);
+    std::fill(seconds.begin() + first, seconds.begin() + end, each);
+  }
+  return seconds;
 }
 
 void ForceBlocks::balance(std::uint64_t step, int threads, const GrainPairList& pairs,

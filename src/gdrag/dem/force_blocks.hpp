@@ -50,7 +50,14 @@ class ForceBlocks {
   // Thread t runs the blocks [first_of(t), first_of(t + 1)).
   std::uint32_t first_of(int t) const { return thread_start_[t]; }
   std::uint64_t balanced_at_step() const { return balanced_at_step_; }
-  void add_seconds(std::uint32_t b, double seconds) { seconds_[b] += seconds; }
+  void add_seconds(std::uint32_t b, double seconds) {
+    seconds_[b] += seconds;
+    seconds_since_split_[b] += seconds;
+  }
+  // The measured work of each grain in [0, grains) since the last split: the time its block's
+  // loops took, shared evenly by the block's grains (zero before any was measured). A spread
+  // engine cuts its slabs by it.
+  std::vector<double> grain_seconds(std::uint32_t grains) const;
 
   // Runs body(thread, block) on each thread's blocks, threads in parallel, and times each block.
   template <class Body>
@@ -59,7 +66,7 @@ class ForceBlocks {
       for (std::uint32_t b = thread_start_[t]; b < thread_start_[t + 1]; ++b) {
         const double start = omp_get_wtime();
         body(t, b);
-        seconds_[b] += omp_get_wtime() - start;
+        add_seconds(b, omp_get_wtime() - start);
       }
     });
   }
@@ -69,6 +76,7 @@ class ForceBlocks {
   std::vector<std::uint32_t> start_{0};  // block b: grains [start_[b], start_[b + 1])
   std::vector<std::uint32_t> thread_start_;
   std::vector<double> seconds_;  // time each block's loops took since the last balance
+  std::vector<double> seconds_since_split_;  // and since the last split
   std::uint64_t balanced_at_step_ = 0;
 };
 
