@@ -115,8 +115,7 @@ TEST(CommittedResults, CalibrateReportRebuildsTheCalibrationsTables) {
   const std::filesystem::path out = dir / "out";
   const auto result = test::run_gdrag(
       "calibrate '" + (test::source_dir() / "examples/paper/calibration.toml").string() +
-      "' --report --archived '" + (committed / "runs").string() + "' --out '" + out.string() +
-      "'");
+      "' --report --archived '" + (committed / "runs").string() + "' --out '" + out.string() + "'");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const std::string base = "examples/paper/full-scale-microgravity.toml";
   const std::array<std::pair<std::string, std::string>, 2> moved{{

@@ -150,8 +150,8 @@ TEST(ForceBlocksTest, EachGrainCarriesItsBlocksTimeUntilTheNextSplit) {
   blocks.add_seconds(1, 1.0);
   const std::vector<double> seconds = blocks.grain_seconds(300);
   for (std::uint32_t k = 0; k < 300; ++k)
-    EXPECT_DOUBLE_EQ(seconds[k], blocks.block_of(k) == 1 ? 3.0 / (blocks.end(1) - blocks.begin(1))
-                                                         : 0.0)
+    EXPECT_DOUBLE_EQ(seconds[k],
+                     blocks.block_of(k) == 1 ? 3.0 / (blocks.end(1) - blocks.begin(1)) : 0.0)
         << k;
   blocks.balance(1, 1, pairs, dem::GrainActivity{});  // a balance keeps them
   EXPECT_EQ(blocks.grain_seconds(300), seconds);

@@ -31,9 +31,10 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--steps", o->steps, "Timed steps")->capture_default_str();
   command->add_option("--warmup", o->warmup, "Untimed steps first")->capture_default_str();
   command->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
-  command->add_option("--from", o->from,
-                      "Impact configs: the bed checkpoint to time, the projectile launched (else the "
-                      "bed as built, before it settles)");
+  command->add_option(
+      "--from", o->from,
+      "Impact configs: the bed checkpoint to time, the projectile launched (else the "
+      "bed as built, before it settles)");
   add_override_option(*command, o->overrides);
   set_action(
       *command,

@@ -192,9 +192,9 @@ void add_campaign_command(CLI::App& app) {
     }
     if (o->list || o->list_beds) {
       if (o->list && o->list_beds) fail("campaign: give --list or --list-beds, not both");
-      const campaign::PendingCommands pending =
-          o->list ? campaign::list_pending_runs(plan, exe, ranks)
-                  : campaign::list_pending_beds(plan, exe, ranks);
+      const campaign::PendingCommands pending = o->list
+                                                    ? campaign::list_pending_runs(plan, exe, ranks)
+                                                    : campaign::list_pending_beds(plan, exe, ranks);
       for (const std::string& line : pending.lines) fmt::print("{}\n", line);
       if (o->list && pending.beds_missing > 0)
         fmt::print(stderr,

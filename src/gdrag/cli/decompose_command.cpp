@@ -98,8 +98,8 @@ void add_decompose_command(CLI::App& app) {
     const scenario::ImpactSpec spec = scenario::read_impact_spec(document);
     document.root().reject_unknown_keys();
     const Grains grains = bed_grains(spec, o->from);
-    const double skin =
-        spec.simulation.engine.skin > 0 ? spec.simulation.engine.skin : 0.2 * grains.smallest_radius;
+    const double skin = spec.simulation.engine.skin > 0 ? spec.simulation.engine.skin
+                                                        : 0.2 * grains.smallest_radius;
     const dem::CellCounts counts = dem::count_cells(grains.positions, grains.largest_radius, skin);
     // The full-scale µg impact's steps at dt = 1e-5 s (docs/parallel.md).
     const std::uint64_t steps = o->steps > 0 ? o->steps : 18'494;
@@ -112,9 +112,8 @@ void add_decompose_command(CLI::App& app) {
     fmt::print("{:>8} {:>6} {:>14} {:>10} {:>9} {:>9} {:>9} {:>5} {:>10} {:>10} {:>9} {:>10}\n",
                "layout", "ranks", "parts", "grains", "busiest", "ghosts", "ghosts", "msgs",
                "compute", "comm", "eff.", "run");
-    fmt::print("{:>8} {:>6} {:>14} {:>10} {:>9} {:>9} {:>9} {:>5} {:>10} {:>10} {:>9} {:>10}\n",
-               "", "", "", "a rank", "/ mean", "/ owned", "max", "max", "s/step", "s/step", "",
-               "s");
+    fmt::print("{:>8} {:>6} {:>14} {:>10} {:>9} {:>9} {:>9} {:>5} {:>10} {:>10} {:>9} {:>10}\n", "",
+               "", "", "a rank", "/ mean", "/ owned", "max", "max", "s/step", "s/step", "", "s");
     io::Json rows = io::Json::array();
     for (const std::string& name : o->layouts) {
       const dem::SplitLayout layout = name == "slabs"     ? dem::SplitLayout::slabs
@@ -128,10 +127,9 @@ void add_decompose_command(CLI::App& app) {
         fmt::print(
             "{:>8} {:>6} {:>14} {:>10.0f} {:>9.3f} {:>9.3f} {:>9.3f} {:>5} {:>10.3g} {:>10.3g} "
             "{:>9.2f} {:>10.1f}\n",
-            name, ranks, fmt::format("{}×{}×{}", s.parts[2], s.parts[1], s.parts[0]),
-            s.mean_owned, s.imbalance(), s.ghosts_per_owned(), s.most_ghosts_per_owned,
-            s.most_messages, cost.compute, cost.communication, efficiency,
-            cost.total() * steps);
+            name, ranks, fmt::format("{}×{}×{}", s.parts[2], s.parts[1], s.parts[0]), s.mean_owned,
+            s.imbalance(), s.ghosts_per_owned(), s.most_ghosts_per_owned, s.most_messages,
+            cost.compute, cost.communication, efficiency, cost.total() * steps);
         rows.push_back({{"layout", name},
                         {"ranks", ranks},
                         {"parts_slowest_first", {s.parts[2], s.parts[1], s.parts[0]}},
@@ -151,16 +149,15 @@ void add_decompose_command(CLI::App& app) {
       }
     }
     if (!o->json.empty())
-      io::write_json(o->json,
-                     {{"grains", counts.total},
-                      {"cells", {counts.cells[0], counts.cells[1], counts.cells[2]}},
-                      {"cell_size", counts.cell_size},
-                      {"rate_per_core", o->network.rate_per_core},
-                      {"latency", o->network.latency},
-                      {"bandwidth", o->network.bandwidth},
-                      {"steps", steps},
-                      {"ghost_work", dem::kGhostWork},
-                      {"splits", rows}});
+      io::write_json(o->json, {{"grains", counts.total},
+                               {"cells", {counts.cells[0], counts.cells[1], counts.cells[2]}},
+                               {"cell_size", counts.cell_size},
+                               {"rate_per_core", o->network.rate_per_core},
+                               {"latency", o->network.latency},
+                               {"bandwidth", o->network.bandwidth},
+                               {"steps", steps},
+                               {"ghost_work", dem::kGhostWork},
+                               {"splits", rows}});
   });
 }
 

@@ -26,8 +26,7 @@ int Decomposition::owner_of(std::int64_t plane) const {
   return static_cast<int>(after - first_plane.begin()) - 1;
 }
 
-std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& work_per_plane,
-                                     int ranks) {
+std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& work_per_plane, int ranks) {
   const auto planes = static_cast<std::int64_t>(work_per_plane.size());
   const auto total = static_cast<std::int64_t>(
       std::accumulate(work_per_plane.begin(), work_per_plane.end(), std::uint64_t{0}));
@@ -42,8 +41,7 @@ std::vector<std::int64_t> cut_planes(const std::vector<std::uint64_t>& work_per_
     auto distance = [&](std::int64_t work) { return std::abs(work * ranks - target); };
     while (plane < planes &&
            (work_per_plane[plane] == 0 ||
-            distance(before + static_cast<std::int64_t>(work_per_plane[plane])) <
-                distance(before)))
+            distance(before + static_cast<std::int64_t>(work_per_plane[plane])) < distance(before)))
       before += static_cast<std::int64_t>(work_per_plane[plane++]);
     first[r] = plane;
   }
@@ -276,10 +274,10 @@ Engine Engine::spread_from(ParticleStore whole, std::vector<Wall> walls, Materia
   Engine engine(std::move(piece), std::move(walls), std::move(materials), settings);
   engine.smallest_radius_ = facts.smallest;
   engine.largest_grain_radius_ = facts.largest;
-  engine.grain_material_ = facts.shared_material < 0
-                               ? std::nullopt
-                               : std::optional<MaterialId>(
-                                     static_cast<MaterialId>(facts.shared_material));
+  engine.grain_material_ =
+      facts.shared_material < 0
+          ? std::nullopt
+          : std::optional<MaterialId>(static_cast<MaterialId>(facts.shared_material));
   engine.begin_spread(comm);
   Decomposition& d = engine.decomposition_;
   d.owned_begin = 0;
@@ -414,8 +412,8 @@ void Engine::migrate_grains() {
   d.timed([&] { comm.sum(per_plane); });
   const std::vector<std::uint64_t> grains(per_plane.begin(), per_plane.begin() + planes),
       nanoseconds(per_plane.begin() + planes, per_plane.end());
-  const bool measured = std::any_of(nanoseconds.begin(), nanoseconds.end(),
-                                    [](std::uint64_t ns) { return ns > 0; });
+  const bool measured =
+      std::any_of(nanoseconds.begin(), nanoseconds.end(), [](std::uint64_t ns) { return ns > 0; });
   d.first_plane = cut_planes(measured ? nanoseconds : grains, ranks);
 
   // Each owned grain goes to the rank that owns its plane and, as a ghost, to the ranks whose

@@ -75,7 +75,7 @@ class ForceBlocks {
   std::uint32_t grains_per_block_ = kGrainsPerBlock;
   std::vector<std::uint32_t> start_{0};  // block b: grains [start_[b], start_[b + 1])
   std::vector<std::uint32_t> thread_start_;
-  std::vector<double> seconds_;  // time each block's loops took since the last balance
+  std::vector<double> seconds_;              // time each block's loops took since the last balance
   std::vector<double> seconds_since_split_;  // and since the last split
   std::uint64_t balanced_at_step_ = 0;
 };
