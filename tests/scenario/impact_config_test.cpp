@@ -36,6 +36,34 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text.replace(at, from.size(), to);
 }
 
+// `gdrag decompose` splits a config's deposited bed without running it: every split holds all
+// the grains, slabs cut only the slowest axis, and the table is also written as JSON.
+TEST(DecomposeCommand, SplitsTheDepositedBedAndWritesTheTable) {
+  test::TempDir dir;
+  SmallImpact s;
+  s.grains = 2000;
+  test::write_text(dir / "impact.toml", test::small_impact_toml(s));
+  const auto r =
+      test::run_gdrag(fmt::format("decompose {} --ranks 2,3 --layouts slabs,blocks --json {}",
+                                  (dir / "impact.toml").string(), (dir / "split.json").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("gdrag decompose: 2000 grains in"));
+  const io::Json table = io::read_json(dir / "split.json");
+  ASSERT_EQ(table["splits"].size(), 4u);
+  for (const io::Json& split : table["splits"]) {
+    const double ranks = split["ranks"].get<double>();
+    EXPECT_NEAR(split["mean_owned"].get<double>() * ranks, 2000.0, 1e-9) << split.dump();
+    EXPECT_GE(split["busiest_over_mean"].get<double>(), 1.0);
+    if (split["layout"] == "slabs") {
+      EXPECT_EQ(split["parts_slowest_first"][0].get<int>(), split["ranks"].get<int>());
+    }
+  }
+  const auto plain = test::run_gdrag(
+      fmt::format("decompose {}", (test::source_dir() / "bench/peers/gdrag-bed50k.toml").string()));
+  EXPECT_EQ(plain.exit_code, 1);
+  EXPECT_THAT(plain.output, HasSubstr("not an impact config"));
+}
+
 // The impact configs the project ships read without a refused key; the ten-million-grain bed
 // is the full-scale one in a bin 2.9 times as wide and deep.
 TEST(ImpactConfig, TheShippedImpactConfigsRead) {
