@@ -119,8 +119,8 @@ void add_decompose_command(CLI::App& app) {
       const dem::SplitLayout layout = name == "slabs"     ? dem::SplitLayout::slabs
                                       : name == "columns" ? dem::SplitLayout::columns
                                                           : dem::SplitLayout::blocks;
-      for (const int ranks : o->ranks) {
-        const dem::SplitStudy s = dem::study_split(counts, layout, ranks);
+      for (const dem::SplitStudy& s : dem::study_splits(counts, layout, o->ranks)) {
+        const int ranks = s.ranks;
         const dem::StepCost cost = dem::step_cost(s, o->network);
         const double ideal = counts.total / o->network.rate_per_core / ranks;
         const double efficiency = ideal / cost.total();
@@ -128,7 +128,7 @@ void add_decompose_command(CLI::App& app) {
             "{:>8} {:>6} {:>14} {:>10.0f} {:>9.3f} {:>9.3f} {:>9.3f} {:>5} {:>10.3g} {:>10.3g} "
             "{:>9.2f} {:>10.1f}\n",
             name, ranks, fmt::format("{}×{}×{}", s.parts[2], s.parts[1], s.parts[0]), s.mean_owned,
-            s.imbalance(), s.ghosts_per_owned(), s.most_ghosts_per_owned, s.most_messages,
+            s.imbalance(), s.ghosts_per_owned(), s.most_ghosts_per_owned, s.most_neighbors,
             cost.compute, cost.communication, efficiency, cost.total() * steps);
         rows.push_back({{"layout", name},
                         {"ranks", ranks},

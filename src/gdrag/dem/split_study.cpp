@@ -143,16 +143,13 @@ SplitStudy evaluate(const BoxSums& sums, SplitLayout layout, const std::array<in
     for (int q = 0; q < ranks; ++q)
       neighbors += q != r && owned[q] > 0 && overlaps(reach[r], boxes[q]);
     s.most_neighbors = std::max(s.most_neighbors, neighbors);
-    s.most_messages = std::max(s.most_messages, neighbors);
     s.most_bytes = std::max(s.most_bytes, kGhostBytes * ghosts);
   }
   return s;
 }
 
-}  // namespace
-
-SplitStudy study_split(const CellCounts& counts, SplitLayout layout, int ranks) {
-  const BoxSums sums(counts);
+// The split of `sums` over `ranks` with the fewest ghosts in all (see study_split()).
+SplitStudy best_split(const BoxSums& sums, SplitLayout layout, int ranks) {
   std::vector<std::array<int, 3>> candidates;
   for (int p2 = 1; p2 <= ranks; ++p2) {
     if (ranks % p2 != 0) continue;
@@ -176,11 +173,25 @@ SplitStudy study_split(const CellCounts& counts, SplitLayout layout, int ranks) 
   return best;
 }
 
+}  // namespace
+
+SplitStudy study_split(const CellCounts& counts, SplitLayout layout, int ranks) {
+  return best_split(BoxSums(counts), layout, ranks);
+}
+
+std::vector<SplitStudy> study_splits(const CellCounts& counts, SplitLayout layout,
+                                     const std::vector<int>& ranks) {
+  const BoxSums sums(counts);
+  std::vector<SplitStudy> studies;
+  for (const int r : ranks) studies.push_back(best_split(sums, layout, r));
+  return studies;
+}
+
 StepCost step_cost(const SplitStudy& split, const Network& network) {
   StepCost cost;
   cost.compute = split.most_work / network.rate_per_core;
   const double tree = split.ranks > 1 ? std::ceil(std::log2(split.ranks)) : 0.0;
-  cost.communication = split.most_messages * network.latency +
+  cost.communication = split.most_neighbors * network.latency +
                        split.most_bytes / network.bandwidth + 2 * tree * network.latency;
   return cost;
 }

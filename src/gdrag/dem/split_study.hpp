@@ -42,13 +42,13 @@ struct SplitStudy {
   std::uint64_t most_ghosts = 0, total_ghosts = 0;
   double most_ghosts_per_owned = 0.0;  // the largest ratio of any rank (empty ranks left out)
   int empty_ranks = 0;
-  int most_neighbors = 0;  // ranks whose ghosts a rank holds or that hold its grains
+  // Ranks whose ghosts a rank holds or that hold its grains: the most messages a rank
+  // receives in a step's ghost update.
+  int most_neighbors = 0;
   // The busiest rank's work in owned grains' worth: its grains, and its ghosts at
   // kGhostWork each (pairs across a boundary are evaluated on both sides).
   double most_work = 0.0;
-  // The busiest communicator's messages and bytes received in a step's ghost update.
-  int most_messages = 0;
-  double most_bytes = 0.0;
+  double most_bytes = 0.0;  // the most bytes a rank receives in a step's ghost update
   double imbalance() const { return mean_owned > 0 ? most_owned / mean_owned : 0.0; }
   double ghosts_per_owned() const {
     return mean_owned > 0 ? total_ghosts / (mean_owned * ranks) : 0.0;
@@ -64,6 +64,9 @@ inline constexpr double kGhostBytes = 9 * sizeof(double);
 // The split of `counts` over `ranks` in `layout` with the fewest ghosts in all (over every way
 // to factor the ranks into parts along the axes the layout cuts; slabs cut the slowest alone).
 SplitStudy study_split(const CellCounts& counts, SplitLayout layout, int ranks);
+// The same for each of `ranks`, the grains' sums over boxes of cells computed once.
+std::vector<SplitStudy> study_splits(const CellCounts& counts, SplitLayout layout,
+                                     const std::vector<int>& ranks);
 
 struct Network {
   double rate_per_core = 1.6e7;  // particle-steps/s of one core (measured: docs/parallel.md)

@@ -48,28 +48,22 @@ class ColumnGrid {
   // Lowest height above `floor` for a sphere of radius r centred above (x, y).
   double rest_height(double x, double y, double r, double floor) const {
     double best = floor;
-    const std::int64_t cx = column_of(x - x0_), cy = column_of(y - y0_);
-    for (std::int64_t j = std::max<std::int64_t>(cy - 1, 0); j <= std::min(cy + 1, n_ - 1); ++j)
-      for (std::int64_t i = std::max<std::int64_t>(cx - 1, 0); i <= std::min(cx + 1, n_ - 1); ++i) {
-        const std::vector<DepositedGrain>& column = columns_[j * n_ + i];
-        for (auto g = column.rbegin(); g != column.rend(); ++g) {
-          if (g->position.z() + r + max_radius_ <= best) break;
-          const double dx = g->position.x() - x, dy = g->position.y() - y;
-          best = std::max(best, resting_on(g->position, g->radius, r, dx * dx + dy * dy));
-        }
+    for_each_column_around(x, y, [&](const std::vector<DepositedGrain>& column) {
+      for (auto g = column.rbegin(); g != column.rend(); ++g) {
+        if (g->position.z() + r + max_radius_ <= best) break;
+        const double dx = g->position.x() - x, dy = g->position.y() - y;
+        best = std::max(best, resting_on(g->position, g->radius, r, dx * dx + dy * dy));
       }
+    });
     return best;
   }
 
   // Asks the memory for the top grains of the columns a query at (x, y) scans first, so
   // that the queries of a grain's trials wait for their columns together, not one by one.
   void prefetch(double x, double y) const {
-    const std::int64_t cx = column_of(x - x0_), cy = column_of(y - y0_);
-    for (std::int64_t j = std::max<std::int64_t>(cy - 1, 0); j <= std::min(cy + 1, n_ - 1); ++j)
-      for (std::int64_t i = std::max<std::int64_t>(cx - 1, 0); i <= std::min(cx + 1, n_ - 1); ++i) {
-        const std::vector<DepositedGrain>& column = columns_[j * n_ + i];
-        if (!column.empty()) __builtin_prefetch(&column.back());
-      }
+    for_each_column_around(x, y, [](const std::vector<DepositedGrain>& column) {
+      if (!column.empty()) __builtin_prefetch(&column.back());
+    });
   }
 
   void insert(const DepositedGrain& g) {
@@ -81,6 +75,15 @@ class ColumnGrid {
   }
 
  private:
+  // visit(column) for the column under (x, y) and the eight around it, in a fixed order.
+  template <class Visit>
+  void for_each_column_around(double x, double y, Visit&& visit) const {
+    const std::int64_t cx = column_of(x - x0_), cy = column_of(y - y0_);
+    for (std::int64_t j = std::max<std::int64_t>(cy - 1, 0); j <= std::min(cy + 1, n_ - 1); ++j)
+      for (std::int64_t i = std::max<std::int64_t>(cx - 1, 0); i <= std::min(cx + 1, n_ - 1); ++i)
+        visit(columns_[j * n_ + i]);
+  }
+
   std::int64_t column_of(double offset) const {
     return std::clamp<std::int64_t>(static_cast<std::int64_t>(offset / cell_), 0, n_ - 1);
   }
