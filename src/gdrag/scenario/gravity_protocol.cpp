@@ -229,33 +229,27 @@ dem::Engine build_bed(const ImpactSpec& spec, InitialOverlap* deepest) {
   if (spec.bed.source == BedSpec::Source::checkpoint)
     fail("build_bed: a bed from a checkpoint is loaded, not built");
   // Spread over ranks, rank 0 alone places (or takes the file's) grains and checks them, and
-  // sends each rank its piece: no rank but 0 ever holds the whole bed.
+  // sends each rank its piece: no rank but 0 ever holds the whole bed. A refusal here ends
+  // every rank from rank 0, as any error of one rank does (cli_support.cpp).
   const parallel::Communicator& world = parallel::Communicator::world();
   dem::ParticleStore grains;
   InitialOverlap overlap;
-  std::string refusal;
   if (world.root()) {
-    try {
-      grains = spec.simulation.particles;
-      if (spec.bed.source == BedSpec::Source::deposition) {
-        const double density = spec.simulation.materials.material(spec.bed.material).density;
-        std::int64_t id = 0;
-        for (const DepositedGrain& g : deposit_grains(spec.bed.deposition, spec.simulation.seed))
-          grains.add(g.position, Vec3::Zero(), Vec3::Zero(), g.radius, density, spec.bed.material,
-                     id++);
-      }
-      const double tolerated = spec.bed.source == BedSpec::Source::file ? kSettledOverlap : 0.0;
-      overlap = check_initial_overlaps(grains, spec.simulation.walls, tolerated);
-    } catch (const UserError& e) {
-      refusal = e.what();
+    grains = spec.simulation.particles;
+    if (spec.bed.source == BedSpec::Source::deposition) {
+      const double density = spec.simulation.materials.material(spec.bed.material).density;
+      std::int64_t id = 0;
+      for (const DepositedGrain& g : deposit_grains(spec.bed.deposition, spec.simulation.seed))
+        grains.add(g.position, Vec3::Zero(), Vec3::Zero(), g.radius, density, spec.bed.material,
+                   id++);
     }
+    const double tolerated = spec.bed.source == BedSpec::Source::file ? kSettledOverlap : 0.0;
+    overlap = check_initial_overlaps(grains, spec.simulation.walls, tolerated);
   }
-  if (world.distributed()) {  // every rank refuses alike, and rank 0 says it
-    refusal = world.broadcast(refusal);
+  if (world.distributed()) {
     overlap.fraction = world.broadcast_value(overlap.fraction);
     overlap.between = world.broadcast(overlap.between);
   }
-  if (!refusal.empty()) throw UserError(refusal);
   if (deepest != nullptr) *deepest = overlap;
   dem::EngineSettings settings = spec.simulation.engine;
   settings.gravity = -spec.bed.preparation_gravity * Vec3::UnitZ();
