@@ -94,6 +94,33 @@ TEST(AdaptiveActivity, IsTheSameOnAnyThreadCountAndAfterAResume) {
   expect_same_motion(one.particles(), resumed.particles());
 }
 
+// Grains slowed by the wave freeze right behind it (a quiet speed of a fifth of the projectile's,
+// a classification every step): one process drifting the grains inside the pair pass or before
+// it (as ranks do) decides the same, and so does a state saved and loaded half-way (its drift
+// bounds tell its first step which way the lists fit).
+TEST(AdaptiveActivity, TheDriftInsideThePairPassOrBeforeItAndAResumeGiveTheSameBits) {
+  const ActivitySettings a = adaptive(0.3, 1, 1);
+  Engine inside = resting_lattice_hit(true, a);
+  inside.run(1500);
+  std::stringstream state;
+  inside.save(state);
+  inside.run(1500);
+  EXPECT_GT(inside.drifts_in_pair_pass(), 1500u);
+  Engine before = resting_lattice_hit(true, a);
+  before.allow_drift_in_pair_pass(false);
+  before.run(1500);
+  before.run(1500);
+  EXPECT_EQ(before.drifts_in_pair_pass(), 0u);
+  Engine resumed = Engine::load(state);
+  resumed.run(1500);
+  for (const Engine* other : {&before, &resumed}) {
+    EXPECT_GT(inside.frozen_count(), 0u);
+    EXPECT_EQ(other->frozen_count(), inside.frozen_count());
+    EXPECT_EQ(other->classifications(), inside.classifications());
+    expect_same_motion(inside.particles(), other->particles());
+  }
+}
+
 // Frozen regions skip whole dormant blocks: blocks cut otherwise give the same bits.
 TEST(AdaptiveActivity, WhereTheForceBlocksAreCutChangesNoBit) {
   const ActivitySettings a = adaptive(0.05);
@@ -121,12 +148,14 @@ TEST(AdaptiveActivity, BackToExactWakesEveryGrain) {
 }
 
 // A change of gravity wakes every frozen grain, and the next step's drift, when it runs on its
-// own (not inside the pair pass), moves each of them: the blocks it skipped whole as dormant are
-// dormant no more. A lattice four times as wide has blocks away from the projectile that are.
+// own before the grains are classified again (the lists may not fit it: a skin of a nanometre),
+// moves each of them: the blocks it skipped whole as dormant are dormant no more. A lattice four
+// times as wide has blocks away from the projectile that are.
 TEST(AdaptiveActivity, TheStepAfterAChangeOfGravityDriftsEveryWokenGrain) {
   Engine engine = resting_lattice_hit(true, adaptive(0.05), 32);
   engine.allow_drift_in_pair_pass(false);
   engine.run(500);
+  engine.set_skin(1e-9);
   std::vector<std::pair<std::int64_t, Vec3>> frozen;  // by id: a rebuild may reorder the grains
   for (std::uint32_t k = 0; k < engine.grain_count(); ++k)
     if (engine.frozen(k))

@@ -207,6 +207,54 @@ TEST(Decomposition, AStateWithProjectilesInContactGoesOnSpreadOverTheRanks) {
   continue_spread(projectile_onto_bed(), 5003, 3000);
 }
 
+dem::ActivitySettings adaptive(double quiet_speed, std::uint32_t buffer_layers,
+                               std::uint32_t interval) {
+  dem::ActivitySettings a;
+  a.mode = dem::ActivityMode::adaptive;
+  a.quiet_speed = quiet_speed;
+  a.buffer_layers = buffer_layers;
+  a.interval = interval;
+  return a;
+}
+
+// Adaptive activity over ranks: a projectile at 1.5 m/s into a resting lattice at g = 0 (the
+// lattice freezes; the slabs' boundaries run under the projectile). With a quiet speed of 0.3
+// m/s and a classification every step, grains slowed by the wave freeze right behind it, in
+// contact with moving ones; with 5 cm/s or one below any motion and no classification after the
+// first, every wake comes from the frontier's check, and the searches around it cross the
+// boundaries. Each goes on from a state saved mid-run with frozen grains, spread as its last
+// rebuild left it.
+TEST(Decomposition, AdaptiveActivityFreezesAndWakesGrainsAsOneProcess) {
+  const Communicator& world = Communicator::world();
+  for (const dem::ActivitySettings& a :
+       {adaptive(0.3, 1, 1), adaptive(0.05, 1, 1'000'000), adaptive(1e-12, 1, 1'000'000)}) {
+    SCOPED_TRACE(a.quiet_speed);
+    dem::Engine one = test::resting_lattice_hit(true, a);
+    dem::Engine spread = test::resting_lattice_hit(true, a);
+    spread.distribute(world);
+    // In the same pieces: a run's first step checks the quiet speed after the closing kick of
+    // the run before (docs/engine.md), so adaptive bits depend on where the runs end.
+    one.run(1500);
+    const std::string state = saved(one);
+    spread.run(1500);
+    const std::size_t frozen = spread.frozen_count();
+    one.run(1500);
+    spread.run(1500);
+    expect_same_engines(one, spread);
+    EXPECT_EQ(spread.frozen_count(), one.frozen_count());
+    EXPECT_EQ(spread.wake_rounds(), one.wake_rounds());
+    EXPECT_EQ(spread.classifications(), one.classifications());
+    EXPECT_GT(frozen, 1000u) << "half-way, most of the lattice should be frozen";
+    // The wave wakes grains at the classifications, or without them from the frontier.
+    const bool periodic = a.interval < 1000;
+    EXPECT_GT(periodic ? one.classifications() : one.wake_rounds(), 10u);
+    dem::Engine resumed = dem::Engine::load_from(state);
+    resumed.distribute(world);
+    resumed.run(1500);
+    expect_same_engines(one, resumed);
+  }
+}
+
 TEST(Decomposition, CutPlanesSharesTheGrainsAndLeavesSlabsEmptyOnlyWhenPlanesRunOut) {
   const std::vector<std::int64_t> even = dem::cut_planes({10, 10, 10, 10}, 2);
   EXPECT_EQ(even, (std::vector<std::int64_t>{0, 2, 4}));

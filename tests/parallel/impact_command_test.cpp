@@ -2,8 +2,8 @@
 // projectile's flight through the slabs) gives one process's files byte for byte on 2, 3 and 4
 // ranks with 1 or 2 threads each; `gdrag prepare` on 2 ranks gives one process's bed, which a
 // run on 3 ranks hits as one process does; an impact stopped by SIGTERM on 3 ranks resumes as
-// one process; a deposited bed built in pieces steps as one process's; adaptive activity, not
-// spread yet, is refused once.
+// one process; a deposited bed built in pieces steps as one process's; adaptive activity gives
+// one process's files too.
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -144,15 +144,28 @@ TEST(SpreadImpact, BenchOfADepositedBedBuiltInPiecesStepsAsOneProcess) {
   EXPECT_EQ(contacts(spread.output), contacts(one.output)) << spread.output << one.output;
 }
 
-TEST(SpreadImpact, AdaptiveActivityIsRefusedOnceBeforeAnyStep) {
+// Adaptive activity (from the launch on: the quiet parts of the bed freeze, and wake ahead of
+// the projectile) on 2 and 3 ranks: one process's files.
+TEST(SpreadImpact, AdaptiveActivityGivesTheFilesOfOneProcess) {
   test::TempDir dir;
   const auto config = dir / "adaptive.toml";
   test::write_text(config, impact_config("activity = \"adaptive\""));
-  const auto run = test::run_shell(
-      mpiexec(2, fmt::format("run {} --out {} --quiet", config.string(), (dir / "out").string())));
-  EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_EQ(occurrences(run.output, "adaptive activity over several ranks"), 1u) << run.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "prepared.gdck"));
+  const auto one = test::run_gdrag(
+      fmt::format("run {} --out {} --threads 1 --quiet", config.string(), (dir / "one").string()));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const nlohmann::json stages = io::read_json(dir / "one" / "summary.json").at("stages");
+  double frozen = 0;
+  for (const nlohmann::json& stage : stages)
+    frozen = std::max(frozen, stage.value("frozen_fraction", 0.0));
+  EXPECT_GT(frozen, 0.01) << "part of the bed should freeze while it is hit (3.5 % here)";
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(fmt::format("{} ranks", ranks));
+    const auto out = dir / fmt::format("ranks{}", ranks);
+    const auto run = test::run_shell(mpiexec(
+        ranks, fmt::format("run {} --out {} --threads 1 --quiet", config.string(), out.string())));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    test::expect_same_impact_outputs(dir / "one", out, kFrames);
+  }
 }
 
 }  // namespace

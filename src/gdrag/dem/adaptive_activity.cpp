@@ -1,6 +1,13 @@
 // Adaptive activity: which grains freeze, when they wake, and where the pair pass then works
 // (see grain_activity.hpp). Everything here is a function of the engine's state alone, taken
 // in grain order, so the result is the same on any number of threads and after a resume.
+//
+// Spread over ranks, each rank decides for the grains it owns, whose neighbors it all holds
+// (owned or ghosts), and the owners' flags reach the ghosts: the marks after each layer of a
+// classification, the grains' states after it, and each row's swept flag. A wake's search
+// hands each ghost it reaches to the ghost's owner, which goes on from it at the next layer. So
+// every owned grain ends in the state one process gives it, and the ranks' lists hold the same
+// swept rows for their owned grains.
 #include <algorithm>
 #include <utility>
 
@@ -24,7 +31,6 @@ void Engine::set_activity(const ActivitySettings& activity) {
     if (!(activity.quiet_speed > 0))
       fail("adaptive activity needs a quiet speed > 0 (got {} m/s)", activity.quiet_speed);
     if (activity.interval == 0) fail("adaptive activity needs an interval of at least one step");
-    if (distributed()) fail("{}", kAdaptiveOverRanks);
   }
   settings_.activity = activity;
   classified_ = false;
@@ -88,10 +94,16 @@ void Engine::update_activity() {
   for (const ActivityLayout::Block& block : layout_.blocks)
     for (std::uint32_t k : block.frontier)
       if (faster_than_quiet(k)) seeds.push_back(k);
-  for (const LargeList& list : large_lists_)
+  for (const LargeList& list : large_lists_)  // spread, these hold owned grains only
     for (std::uint32_t j : list.grain)
       if (activity_.frozen(j)) seeds.push_back(j);
-  if (!seeds.empty()) wake_around(seeds);
+  bool any = !seeds.empty();
+  if (distributed()) decomposition_.timed([&] { any = decomposition_.comm->any(any); });
+  if (any) wake_around(seeds);
+}
+
+std::size_t Engine::frozen_count() const {
+  return distributed() ? decomposition_.comm->sum(frozen_grains_) : frozen_grains_;
 }
 
 template <class Visit>
@@ -116,7 +128,10 @@ void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
       layer.push_back(k);
     }
   visited = layer;
-  for (std::uint32_t hop = 0; hop < settings_.activity.buffer_layers && !layer.empty(); ++hop) {
+  // Spread, every rank takes every layer (each ends in a halo), whether it has grains in it or not.
+  const bool spread = distributed();
+  for (std::uint32_t hop = 0; hop < settings_.activity.buffer_layers && (spread || !layer.empty());
+       ++hop) {
     std::vector<std::uint32_t> next;
     for (std::uint32_t k : layer)
       for_each_neighbor(k, [&](std::uint32_t n) {
@@ -125,21 +140,43 @@ void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
           next.push_back(n);
         }
       });
+    if (spread) hand_reached_ghosts_to_owners(next);
     visited.insert(visited.end(), next.begin(), next.end());
     layer = std::move(next);
   }
-  // A woken grain's row is swept now, and so is the row of each neighbor i < k that holds it.
-  std::vector<std::uint32_t> affected;
+  // The owners wake their grains (a ghost's state comes from its owner).
+  std::vector<std::uint32_t> woken;
   for (std::uint32_t k : visited) {
     seen[k] = 0;
-    if (!activity_.frozen(k)) continue;
+    if (!activity_.frozen(k) || k < owned_begin() || k >= owned_end()) continue;
     wake(k);
     --frozen_grains_;
+    woken.push_back(k);
+  }
+  std::vector<std::uint8_t> swept_before;
+  if (spread) {
+    std::vector<std::uint32_t> frozen_ghosts;
+    for (std::uint32_t k = 0; k < grain_count_; ++k)
+      if ((k < owned_begin() || k >= owned_end()) && activity_.frozen(k))
+        frozen_ghosts.push_back(k);
+    copy_to_ghosts(decomposition_, activity_.awake);
+    for (std::uint32_t k : frozen_ghosts)
+      if (!activity_.frozen(k)) woken.push_back(k);
+  }
+  // A woken grain's row is swept now, and so is the row of each neighbor i < k that holds it.
+  std::vector<std::uint32_t> affected;
+  for (std::uint32_t k : woken) {
     layout_.swept[k] = 1;
     for (std::uint32_t q = layout_.in_start[k]; q < layout_.in_start[k + 1]; ++q)
       layout_.swept[layout_.owner_of[q]] = 1;
     affected.push_back(blocks_.block_of(k));
     for_each_neighbor(k, [&](std::uint32_t n) { affected.push_back(blocks_.block_of(n)); });
+  }
+  if (spread) {  // a ghost's row is swept as its owner sweeps it (which holds all its partners)
+    swept_before = layout_.swept;
+    copy_to_ghosts(decomposition_, layout_.swept);
+    for (std::uint32_t k = 0; k < grain_count_; ++k)
+      if (layout_.swept[k] != swept_before[k]) affected.push_back(blocks_.block_of(k));
   }
   std::sort(affected.begin(), affected.end());
   affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
@@ -147,6 +184,21 @@ void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
   for_each_block(threads, [&](int t) {
     for (std::size_t a = t; a < affected.size(); a += threads) lay_out_block(affected[a]);
   });
+}
+
+// The ghosts a wake's layer has reached go to their owners, and the owned grains that other
+// ranks' layers reached as ghosts join this rank's layer (their owner holds all their neighbors).
+void Engine::hand_reached_ghosts_to_owners(std::vector<std::uint32_t>& layer) {
+  std::vector<std::uint8_t> reached(grain_count_, 0);
+  for (std::uint32_t k : layer)
+    if (k < owned_begin() || k >= owned_end()) reached[k] = 1;
+  or_into_owners(decomposition_, reached);
+  std::vector<std::uint8_t>& seen = layout_.seen;
+  for (std::uint32_t k = owned_begin(); k < owned_end(); ++k)
+    if (reached[k] && !seen[k]) {
+      seen[k] = 1;
+      layer.push_back(k);
+    }
 }
 
 // Mobile: faster than the quiet speed, or in a large particle's list. The marks spread over the
@@ -158,32 +210,43 @@ void Engine::classify_activity() {
   classified_at_ = steps_;
   transpose_pairs();
   const int threads = threads_for(grain_count_);
+  // Spread, only the owned grains are decided here (a ghost's force is not all there); the
+  // ghosts take their owners' marks after each layer.
+  const std::uint32_t first = owned_begin(), end = owned_end();
   std::vector<std::uint8_t> marked(grain_count_, 0), spread(grain_count_, 0);
   for_each_block(threads, [&](int t) {
-    const auto [begin, end] = thread_share(grain_count_, t, threads);
-    for (std::uint32_t k = begin; k < end; ++k)
+    const auto [begin, stop] = thread_share(end - first, t, threads);
+    for (std::uint32_t k = first + begin; k < first + stop; ++k)
       marked[k] = !activity_.frozen(k) && faster_than_quiet(k);
   });
-  for (const LargeList& list : large_lists_)
+  for (const LargeList& list : large_lists_)  // spread, these hold owned grains only
     for (std::uint32_t j : list.grain) marked[j] = 1;
+  if (distributed()) copy_to_ghosts(decomposition_, marked);
   for (std::uint32_t layer = 0; layer < settings_.activity.buffer_layers; ++layer) {
     for_each_block(threads, [&](int t) {
-      const auto [begin, end] = thread_share(grain_count_, t, threads);
-      for (std::uint32_t k = begin; k < end; ++k) {
+      const auto [begin, stop] = thread_share(end - first, t, threads);
+      for (std::uint32_t k = first + begin; k < first + stop; ++k) {
         std::uint8_t m = marked[k];
         for_each_neighbor(k, [&](std::uint32_t n) { m |= marked[n]; });
         spread[k] = m;
       }
     });
     std::swap(marked, spread);
+    if (distributed()) copy_to_ghosts(decomposition_, marked);
   }
-  for (std::uint32_t k = 0; k < grain_count_; ++k) {
+  frozen_grains_ = 0;
+  for (std::uint32_t k = first; k < end; ++k) {
     if (marked[k] && activity_.frozen(k))
       wake(k);
     else if (!marked[k] && !activity_.frozen(k))
       freeze(k);
+    frozen_grains_ += activity_.frozen(k);
   }
-  frozen_grains_ = activity_.frozen_count();
+  if (distributed()) {
+    // The ghosts' states, and their velocities: a grain frozen now has none in this step's forces.
+    copy_to_ghosts(decomposition_, activity_.awake);
+    update_ghosts();
+  }
   lay_out_activity();
 }
 
@@ -221,6 +284,8 @@ void Engine::lay_out_activity() {
       layout_.swept[i] = swept;
     }
   });
+  // A ghost's row as its owner sweeps it: the owner holds all its partners.
+  if (distributed()) copy_to_ghosts(decomposition_, layout_.swept);
   for_each_block(threads, [&](int t) {
     for (std::uint32_t b = t; b < blocks_.count(); b += threads) lay_out_block(b);
   });
@@ -236,7 +301,8 @@ void Engine::lay_out_block(std::uint32_t b) {
   bool reached = false;
   for (std::uint32_t i = blocks_.begin(b); i < blocks_.end(b); ++i) {
     const bool swept = layout_.swept[i];
-    if (!activity_.frozen(i)) {
+    const bool owned = i >= owned_begin() && i < owned_end();
+    if (!activity_.frozen(i) && owned) {  // a ghost's frontier is its owner's to watch
       bool by_frozen = false;
       for_each_neighbor(i, [&](std::uint32_t n) { by_frozen |= activity_.frozen(n); });
       if (by_frozen) out.frontier.push_back(i);

@@ -203,7 +203,6 @@ void read_entries(ByteReader& r, List& list) {
 
 bool Engine::begin_spread(const parallel::Communicator& comm) {
   if (distributed()) fail("the engine is spread over ranks already");
-  if (settings_.activity.adaptive()) fail("{}", kAdaptiveOverRanks);
   if (!settings_.sort_particles)
     fail("grains spread over ranks are kept in cell order: [neighbors] sort must stay true");
   if (!comm.distributed()) return false;  // one rank is one process: nothing to spread
@@ -307,6 +306,7 @@ void Engine::distribute(const parallel::Communicator& comm) {
     pairs_.row_start.assign(1, 0);
     spare_pairs_ = GrainPairList{};
     for (ContactList& list : wall_lists_) list = ContactList{};
+    layout_.clear();
   }
   decomposition_.owned_begin = 0;
   decomposition_.owned_end = grain_count_;
@@ -368,6 +368,7 @@ void Engine::keep_own_slab() {
   grain_count_ = g1 - g0;
   find_owned_and_neighbors();
   blocks_.split(pairs_, grain_count_);
+  layout_.clear();  // its transposed list was the whole list's
   lay_out_activity();
   balance_threads();
 }
@@ -556,8 +557,11 @@ void Engine::find_owned_and_neighbors() {
   d.owned_end = first < end ? plane_start(end) : 0;
   d.global_offset = comm.exclusive_sum(d.owned_end - d.owned_begin);
   d.global_index.assign(grain_count_, 0);
-  for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k)
+  frozen_grains_ = 0;
+  for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
     d.global_index[k] = d.global_offset + (k - d.owned_begin);
+    frozen_grains_ += activity_.frozen(k);
+  }
   d.neighbors.clear();
   if (first < end && first > 0) {
     Decomposition::Neighbor below;
@@ -652,6 +656,51 @@ void Engine::reduce_drift_bounds() {
   bounds_.speed = bounds[2];
 }
 
+namespace {
+
+// One halo of flags: `from` the grains [begin, end) of each neighbor's one range here, `into`
+// its other range, which the neighbor's matching range fills (to the ghosts: send → receive; to
+// the owners: receive → send).
+template <class T, class Combine>
+void swap_flags(Decomposition& d, std::span<T> values, bool to_ghosts, Combine combine) {
+  std::vector<int> peers;
+  std::vector<std::vector<double>> out, in;
+  for (const Decomposition::Neighbor& nb : d.neighbors) {
+    const std::uint32_t from = to_ghosts ? nb.send_begin : nb.receive_begin;
+    const std::uint32_t from_end = to_ghosts ? nb.send_end : nb.receive_end;
+    const std::uint32_t into = to_ghosts ? nb.receive_begin : nb.send_begin;
+    const std::uint32_t into_end = to_ghosts ? nb.receive_end : nb.send_end;
+    peers.push_back(nb.rank);
+    out.emplace_back(values.begin() + from, values.begin() + from_end);
+    in.emplace_back(into_end - into);
+    d.traffic.bytes_sent += out.back().size() * sizeof(double);
+    ++d.traffic.messages_sent;
+  }
+  std::vector<std::span<const double>> send_views(out.begin(), out.end());
+  std::vector<std::span<double>> receive_views(in.begin(), in.end());
+  d.timed([&] { d.comm->swap_with(peers, send_views, receive_views); });
+  for (std::size_t i = 0; i < d.neighbors.size(); ++i) {
+    const Decomposition::Neighbor& nb = d.neighbors[i];
+    const std::uint32_t into = to_ghosts ? nb.receive_begin : nb.send_begin;
+    for (std::size_t k = 0; k < in[i].size(); ++k)
+      values[into + k] = combine(values[into + k], static_cast<T>(in[i][k]));
+  }
+}
+
+}  // namespace
+
+void copy_to_ghosts(Decomposition& d, std::span<std::uint8_t> values) {
+  swap_flags(d, values, true, [](std::uint8_t, std::uint8_t owner) { return owner; });
+}
+void copy_to_ghosts(Decomposition& d, std::span<std::uint16_t> values) {
+  swap_flags(d, values, true, [](std::uint16_t, std::uint16_t owner) { return owner; });
+}
+void or_into_owners(Decomposition& d, std::span<std::uint8_t> values) {
+  swap_flags(d, values, false, [](std::uint8_t mine, std::uint8_t ghost) {
+    return static_cast<std::uint8_t>(mine | ghost);
+  });
+}
+
 ParticleStore Engine::gather_particles() const {
   if (!distributed()) return p_;
   std::string mine;
@@ -689,6 +738,7 @@ std::optional<Engine> Engine::assembled() const {
       ByteReader r(part, kSubject);
       while (!r.at_end()) whole.activity_.awake.push_back(r.value<GrainActivity::Flag>());
     }
+    whole.frozen_grains_ = whole.activity_.frozen_count();
     whole.pairs_ = GrainPairList{};
     whole.pairs_.row_start.assign(whole.grain_count_ + 1, 0);
     for (std::size_t q = 0; q < large_lists_.size(); ++q)
@@ -696,6 +746,7 @@ std::optional<Engine> Engine::assembled() const {
     return whole;
   }
   const bool rolling = settings_.rolling == RollingModel::epsd;
+  const double acceleration = d.comm->max(bounds_.acceleration);
   std::string mine;
   ByteWriter w(mine);
   w.value<std::uint64_t>(d.owned_end - d.owned_begin);
@@ -736,6 +787,8 @@ std::optional<Engine> Engine::assembled() const {
   whole.bounds_.grain_drift = bounds_.grain_drift;
   whole.bounds_.drift = bounds_.drift;
   whole.bounds_.speed = bounds_.speed;
+  // A ghost's acceleration is its owner's to count: each rank's maximum is over its owned grains.
+  whole.bounds_.acceleration = acceleration;
   whole.classified_at_ = classified_at_;
   whole.classified_ = classified_;
   whole.classifications_ = classifications_;
@@ -782,7 +835,7 @@ std::optional<Engine> Engine::assembled() const {
   whole.stats_.pairs = pairs.size();
   whole.grid_ = grid_.whole(cells);
   whole.activity_.touched.assign(whole.grain_count_, 0);
-  whole.frozen_grains_ = frozen_grains_;
+  whole.frozen_grains_ = whole.activity_.frozen_count();
   whole.blocks_.split(whole.pairs_, whole.grain_count_);
   whole.lay_out_activity();
   whole.balance_threads();

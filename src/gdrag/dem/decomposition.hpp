@@ -16,6 +16,7 @@
 // exact over ranks.
 #include <chrono>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,13 @@ struct Decomposition {
   std::int64_t first_of(int rank) const { return first_plane[rank]; }
   std::int64_t end_of(int rank) const { return first_plane[rank + 1]; }
 };
+
+// Flags of the grains across the boundaries (adaptive activity's marks, states and swept rows),
+// one number a grain on the wire: each neighbor's values of the owned grains it holds as ghosts
+// into those ghosts here; and the reverse, each ghost's value here OR-ed into its owner's.
+void copy_to_ghosts(Decomposition& d, std::span<std::uint8_t> values);
+void copy_to_ghosts(Decomposition& d, std::span<std::uint16_t> values);
+void or_into_owners(Decomposition& d, std::span<std::uint8_t> values);
 
 // At rank 0: list by list, every rank's `mine[l]` laid end to end in rank order (the global
 // order, where each rank holds its piece of it); elsewhere empty. Every rank passes the same

@@ -143,15 +143,21 @@ void Engine::advance_to_forces(bool close_grains) {
   // The large particles move first: they do not depend on the grains' drift, and the bound
   // for the grains' lists needs their new positions.
   drift_large();
-  // Spread over ranks, the ghosts are updated between the drift and the forces.
-  const bool drift_in_pass = drift_in_pair_pass_allowed_ && !distributed() && drift_fits_lists();
+  // When no list can go stale in this step's drift, one process drifts the grains inside the
+  // pair pass. Spread over ranks they drift before it (the ghosts are updated between the drift
+  // and the forces), and so they do when the pass is not allowed to. Adaptive activity is
+  // decided at the same point of the step either way: before the drift when the lists fit it,
+  // after the drift (and a rebuild) when they may not. So the bits are the same whichever way.
+  const bool fits = drift_fits_lists();
+  const bool drift_in_pass = fits && drift_in_pair_pass_allowed_ && !distributed();
+  time_ += settings_.dt;
+  ++steps_;
+  if (fits) update_activity();
   if (drift_in_pass)
     ++drifts_in_pair_pass_;
   else
     kick_and_drift(close_grains);
   if (distributed()) reduce_drift_bounds();
-  time_ += settings_.dt;
-  ++steps_;
   if (!drift_in_pass && 2 * bounds_.grain_drift > settings_.skin) {
     rebuild();
   } else {
@@ -168,7 +174,7 @@ void Engine::advance_to_forces(bool close_grains) {
         blocks_.threads() != threads_for(grain_count_))
       balance_threads();
   }
-  update_activity();
+  if (!fits) update_activity();
   compute_forces(true, {drift_in_pass, close_grains});
   kick_large();
 }
@@ -182,6 +188,11 @@ void Engine::compute_forces(bool advance_springs, DriftInPass drift) {
   grain_pair_pass(advance_springs, drift, steepest);
   large_particle_pass(advance_springs, steepest);
   bounds_.acceleration = std::sqrt(steepest);
+  // Over the owned grains of all ranks, so that every rank decides alike whether the next drift
+  // fits the lists: only adaptive activity depends on it when spread (see advance_to_forces).
+  if (distributed() && settings_.activity.adaptive())
+    decomposition_.timed(
+        [&] { bounds_.acceleration = decomposition_.comm->max(bounds_.acceleration); });
 }
 
 // When this step's drift cannot call for a rebuild or a large particle's refresh, the lists

@@ -50,11 +50,6 @@
 
 namespace gdrag::dem {
 
-// The refusal of adaptive activity over several ranks (not built yet).
-inline constexpr const char* kAdaptiveOverRanks =
-    "adaptive activity over several ranks: not yet; run on one rank, or with [simulation] "
-    "activity = \"exact\"";
-
 struct EngineSettings {
   double dt = 0.0;
   Vec3 gravity = Vec3::Zero();
@@ -119,8 +114,7 @@ class Engine {
   // Spreads the grains over the ranks of `comm` (slabs of the cell grid, decomposition.hpp),
   // with the bits of one process. Every rank calls it on the same engine: one just constructed
   // (spread at its first step) or one loaded from a checkpoint, on any number of ranks (split
-  // as its last rebuild left it). Large particles are on every rank. Not yet for adaptive
-  // activity.
+  // as its last rebuild left it). Large particles are on every rank.
   void distribute(const parallel::Communicator& comm);
   // An engine built spread: rank 0 passes every particle (`whole`, in the input order), the
   // other ranks an empty store. Each rank is sent its piece of the grains (consecutive in that
@@ -197,9 +191,9 @@ class Engine {
   std::uint64_t drifts_in_pair_pass() const { return drifts_in_pair_pass_; }
   // Grains skipped by the last step: at rest and free of contacts (see the top of this file).
   std::size_t resting_count() const;
-  // Grains frozen in adaptive mode now, how often they were classified, and how often frozen
-  // grains were woken between classifications.
-  std::size_t frozen_count() const { return frozen_grains_; }
+  // Grains frozen in adaptive mode now (over all ranks: every rank calls it), how often they
+  // were classified, and how often frozen grains were woken between classifications.
+  std::size_t frozen_count() const;
   bool frozen(std::uint32_t grain) const { return activity_.frozen(grain); }
   std::uint64_t classifications() const { return classifications_; }
   std::uint64_t wake_rounds() const { return wake_rounds_; }
@@ -250,6 +244,7 @@ class Engine {
   bool faster_than_quiet(std::uint32_t k) const;
   void classify_activity();
   void wake_around(const std::vector<std::uint32_t>& seeds);
+  void hand_reached_ghosts_to_owners(std::vector<std::uint32_t>& layer);
   // The layout of the pair pass (all blocks, or one) from the frozen flags and the pair list.
   void lay_out_activity();
   void lay_out_block(std::uint32_t block);
@@ -368,7 +363,8 @@ class Engine {
   bool classified_ = false;          // since the mode was set, the engine loaded or initialised
   std::uint64_t classifications_ = 0;
   std::uint64_t wake_rounds_ = 0;
-  std::size_t frozen_grains_ = 0;  // counted at each classification (only then grains freeze)
+  // Counted at each classification (only then grains freeze); spread, this rank's owned ones.
+  std::size_t frozen_grains_ = 0;
   std::vector<LargeList> large_lists_;
   std::vector<ContactList> wall_lists_;
   // Contacts of large particles with walls and with each other, keyed by (id, id or −1 − wall).

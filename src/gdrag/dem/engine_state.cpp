@@ -21,8 +21,10 @@ constexpr char kMagic[8] = {'G', 'D', 'R', 'G', 'E', 'N', 'G', '1'};
 // settings gained skip_resting; 4: the cell grid's axis order (a layout-3 state has z slowest,
 // and is still read); 5: settings field by field, with the contact model; 6: walls field by
 // field (a struct's padding bytes are indeterminate: the same state must give the same bytes);
-// 7: the activity mode in the settings, the grains' activity flags and the classification clock.
-constexpr std::uint32_t kLayoutVersion = 7;
+// 7: the activity mode in the settings, the grains' activity flags and the classification clock;
+// 8: the drift bounds whole (whether a step's drift fits the lists decides when adaptive activity
+// is classified: a state read without them classifies its first step after the drift).
+constexpr std::uint32_t kLayoutVersion = 8;
 constexpr std::uint32_t kOldestLayoutRead = 3;
 // No vector in a state holds more elements than this; a larger count means damaged data.
 constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 34;
@@ -168,6 +170,9 @@ void Engine::save_to(std::string& bytes) const {
   w.value(largest_grain_radius_);
   w.vector(bounds_.position_at_build);
   w.value(bounds_.grain_drift);
+  w.value(bounds_.drift);
+  w.value(bounds_.speed);
+  w.value(bounds_.acceleration);
   grid_.save(w);
   pairs_.save(w);
   w.value<std::uint64_t>(large_lists_.size());
@@ -258,6 +263,13 @@ Engine Engine::load_from(std::string_view bytes) {
               (!engine.initialized_ && engine.bounds_.position_at_build.empty()),
           "grain lists");
   engine.bounds_.grain_drift = r.value<double>();
+  if (version >= 8) {
+    engine.bounds_.drift = r.value<double>();
+    engine.bounds_.speed = r.value<double>();
+    engine.bounds_.acceleration = r.value<double>();
+    for (double bound : {engine.bounds_.drift, engine.bounds_.speed, engine.bounds_.acceleration})
+      require(bound >= 0, "drift bounds");  // NaN fails too
+  }
   engine.grid_.load(r, version, engine.grain_count_);
   require(engine.grid_.built() || !engine.initialized_, "cell grid of a stepped engine");
   engine.pairs_.load(r, engine.grain_count_, engine.settings_.rolling == RollingModel::epsd);

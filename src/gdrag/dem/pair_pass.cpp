@@ -345,8 +345,10 @@ void Engine::finish_block(const Model& model, std::uint32_t block, bool advance_
     wall_forces<Model, kRolling>(model, walls_[w], wall_lists_[w], blocks_.begin(block),
                                  blocks_.end(block), p_, activity_, materials_, settings_.dt,
                                  advance_springs);
-  steepest =
-      std::max(steepest, largest_acceleration_squared(blocks_.begin(block), blocks_.end(block)));
+  // A ghost's force holds only the shares of the pairs held here: its owner counts it.
+  const std::uint32_t first = std::max(blocks_.begin(block), owned_begin());
+  const std::uint32_t last = std::min(blocks_.end(block), owned_end());
+  if (first < last) steepest = std::max(steepest, largest_acceleration_squared(first, last));
 }
 
 }  // namespace gdrag::dem

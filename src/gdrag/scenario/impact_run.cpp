@@ -285,8 +285,6 @@ ImpactRunResult run_impact(const ImpactSpec& spec, const ImpactRunOptions& optio
   ImpactRunResult result;
   result.threads = use_threads(options.threads);
   const parallel::Communicator& world = parallel::Communicator::world();
-  if (world.distributed() && spec.simulation.activity.adaptive())
-    fail("{}", dem::kAdaptiveOverRanks);
   // Spread over ranks, rank 0 writes the files and draws the progress.
   if (world.root()) io::ensure_directory(options.out_dir);
   Progress progress(world.root() ? options.progress : Progress::Mode::off);

@@ -347,7 +347,9 @@ ImpactOutcome run_impact_stage(dem::Engine& engine, const ImpactContext& context
   const dem::ActivitySettings& activity = engine.settings().activity;
   out.stage.details["activity"] = activity.adaptive() ? "adaptive" : "exact";
   if (activity.adaptive()) {
-    const double grains = engine.grain_count();
+    // Over all ranks (a rank holds its own grains and its ghosts).
+    const double grains = static_cast<double>(engine.total_particles() -
+                                              (engine.particles().size() - engine.grain_count()));
     out.stage.details["frozen_fraction"] =
         frozen_samples > 0 && grains > 0 ? frozen_sum / frozen_samples / grains : 0.0;
     out.stage.details["classifications"] = engine.classifications();
