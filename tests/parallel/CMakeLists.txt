@@ -25,3 +25,12 @@ gdrag_add_test(parallel_commands
   TIMEOUT 300
   PROCESSORS 2)
 target_compile_definitions(test_parallel_commands PRIVATE GDRAG_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+
+# Ranks under a real Slurm (srun, and scancel of a batch job): the Slurm tests' fixture starts
+# the one-node cluster; without Slurm the test skips.
+gdrag_add_test(slurm_ranks
+  SOURCES slurm_ranks_test.cpp
+  DEPENDS gdrag_scenario
+  TIMEOUT 600
+  PROCESSORS 2
+  FIXTURE slurm)
