@@ -122,26 +122,30 @@ TEST(SpreadImpact, AnImpactStoppedOnThreeRanksResumesAsOneProcess) {
 }
 
 // `gdrag bench` of an impact config without a bed times the bed as deposited, built in pieces
-// (rank 0 places the grains and sends each rank its share): after the same steps it has one
-// process's contacts, and it says so once.
-TEST(SpreadImpact, BenchOfADepositedBedBuiltInPiecesStepsAsOneProcess) {
+// (rank 0 places the grains and sends each rank its share); with a relaxed bed's checkpoint it
+// hits that bed (rank 0 starts with the loaded lists, which its first rebuild sends out). After
+// the same steps each has one process's contacts, and says so once.
+TEST(SpreadImpact, BenchOfADepositedBedOrOfACheckpointStepsAsOneProcess) {
   const Reference& ref = reference();
-  const std::string bench =
-      fmt::format("bench {} --steps 300 --warmup 50 --threads 1", ref.config.string());
-  const auto one = test::run_gdrag(bench);
-  ASSERT_EQ(one.exit_code, 0) << one.output;
-  const auto spread = test::run_shell(mpiexec(3, bench));
-  ASSERT_EQ(spread.exit_code, 0) << spread.output;
-  EXPECT_EQ(occurrences(spread.output, "gdrag bench: 700 particles, 300 steps"), 1u)
-      << spread.output;
-  EXPECT_THAT(spread.output, HasSubstr("3 ranks × 1 threads"));
   auto contacts = [](const std::string& output) {
     const std::size_t end = output.find(" contacts at the end");
     const std::size_t begin = output.rfind(' ', end - 1) + 1;
     return output.substr(begin, end - begin);
   };
-  ASSERT_NE(one.output.find(" contacts at the end"), std::string::npos) << one.output;
-  EXPECT_EQ(contacts(spread.output), contacts(one.output)) << spread.output << one.output;
+  for (const std::string& from :
+       {std::string(), " --from " + (ref.run / "relaxed.gdck").string()}) {
+    SCOPED_TRACE(from);
+    const std::string bench =
+        fmt::format("bench {}{} --steps 300 --warmup 50 --threads 1", ref.config.string(), from);
+    const auto one = test::run_gdrag(bench);
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    const auto spread = test::run_shell(mpiexec(3, bench));
+    ASSERT_EQ(spread.exit_code, 0) << spread.output;
+    EXPECT_EQ(occurrences(spread.output, " particles, 300 steps"), 1u) << spread.output;
+    EXPECT_THAT(spread.output, HasSubstr("3 ranks × 1 threads"));
+    ASSERT_NE(one.output.find(" contacts at the end"), std::string::npos) << one.output;
+    EXPECT_EQ(contacts(spread.output), contacts(one.output)) << spread.output << one.output;
+  }
 }
 
 // Adaptive activity (from the launch on: the quiet parts of the bed freeze, and wake ahead of

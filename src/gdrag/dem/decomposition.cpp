@@ -13,7 +13,6 @@
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
-#include <unordered_map>
 
 #include "gdrag/core/bytes.hpp"
 #include "gdrag/core/error.hpp"
@@ -52,9 +51,10 @@ namespace {
 
 constexpr const char* kSubject = "a message between ranks";
 
-// A contact of a grain's pair row, by its partner's id.
+// A contact of a grain's pair row, by its partner's index in the global order as of the last
+// rebuild (the order in which the grains arrive, so the receiver finds it by a binary search).
 struct PairRecord {
-  std::int64_t partner;
+  std::uint64_t partner;
   Vec3 shear, rolling, force;
   double overlap;
 };
@@ -84,17 +84,27 @@ struct HeldRecords {
   }
 };
 
-// The entries of a grain in lists sorted by grain, as records.
-void list_records(const std::vector<const ContactList*>& lists, std::uint32_t k,
-                  std::vector<WallRecord>& records) {
-  records.clear();
-  for (std::size_t l = 0; l < lists.size(); ++l) {
-    const ContactList& list = *lists[l];
-    const auto at = std::lower_bound(list.grain.begin(), list.grain.end(), k);
-    if (at != list.grain.end() && *at == k)
-      records.push_back({static_cast<std::uint32_t>(l), list.history[at - list.grain.begin()]});
+// The entries of grains in lists sorted by grain, as records, for grains asked in increasing
+// order (each list is walked once).
+class ListRecords {
+ public:
+  explicit ListRecords(std::vector<const ContactList*> lists)
+      : lists_(std::move(lists)), at_(lists_.size(), 0) {}
+  void of(std::uint32_t k, std::vector<WallRecord>& records) {
+    records.clear();
+    for (std::size_t l = 0; l < lists_.size(); ++l) {
+      const ContactList& list = *lists_[l];
+      std::size_t& at = at_[l];
+      while (at < list.grain.size() && list.grain[at] < k) ++at;
+      if (at < list.grain.size() && list.grain[at] == k)
+        records.push_back({static_cast<std::uint32_t>(l), list.history[at]});
+    }
   }
-}
+
+ private:
+  std::vector<const ContactList*> lists_;
+  std::vector<std::size_t> at_;
+};
 
 // The lists rebuilt from records held by grains (their index now).
 void lists_from_records(const std::vector<ContactList*>& lists,
@@ -282,6 +292,8 @@ Engine Engine::spread_from(ParticleStore whole, std::vector<Wall> walls, Materia
   d.owned_begin = 0;
   d.owned_end = engine.grain_count_;
   d.global_offset = comm.exclusive_sum(engine.grain_count_);
+  d.global_index.resize(engine.grain_count_);
+  std::iota(d.global_index.begin(), d.global_index.end(), d.global_offset);
   return engine;
 }
 
@@ -310,6 +322,9 @@ void Engine::distribute(const parallel::Communicator& comm) {
   }
   decomposition_.owned_begin = 0;
   decomposition_.owned_end = grain_count_;
+  // Rank 0's grains are the global order (a loaded state's pair rows name them by it).
+  decomposition_.global_index.resize(grain_count_);
+  std::iota(decomposition_.global_index.begin(), decomposition_.global_index.end(), 0);
 }
 
 // The slabs from the grid of the last rebuild (its planes' grains), and of every list the part
@@ -428,16 +443,22 @@ void Engine::migrate_grains() {
   std::vector<const ContactList*> walls_before, large_before;
   for (const ContactList& list : wall_lists_) walls_before.push_back(&list);
   for (const LargeList& list : large_lists_) large_before.push_back(&list);
-  // The contacts of grain k's pair row (by partner id), its walls and its large particles.
+  // The contacts of grain k's pair row, its walls and its large particles; the grains are
+  // taken in increasing order (twice: those sent, then those kept).
+  std::optional<ListRecords> walls_of, large_of;
+  auto start_taking = [&] {
+    walls_of.emplace(walls_before);
+    large_of.emplace(large_before);
+  };
   auto take_records = [&](std::uint32_t k) {
     pair_records.clear();
     for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q)
       if (pairs_.overlap[q] != 0)
-        pair_records.push_back({p_.id[pairs_.partner[q]], pairs_.shear[q],
+        pair_records.push_back({d.global_index[pairs_.partner[q]], pairs_.shear[q],
                                 rolling ? pairs_.rolling[q] : Vec3::Zero(), pairs_.force[q],
                                 pairs_.overlap[q]});
-    list_records(walls_before, k, wall_records);
-    list_records(large_before, k, large_records);
+    walls_of->of(k, wall_records);
+    large_of->of(k, large_records);
   };
   auto pack = [&](std::string& bytes, std::uint32_t k) {
     ByteWriter w(bytes);
@@ -455,6 +476,7 @@ void Engine::migrate_grains() {
   std::vector<GrainActivity::Flag> awake;
   HeldRecords in;
   std::vector<std::uint32_t> kept;  // the owned grains that stay here, in order
+  start_taking();
   for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
     const int owner = d.owner_of(plane[k]);
     std::array<int, 3> to{owner, -1, -1};
@@ -483,7 +505,8 @@ void Engine::migrate_grains() {
   // global order, as one process holds it.
   for (int r = 0; r < ranks; ++r) {
     if (r == me) {
-      arrived.append(p_.subset(kept));
+      arrived.append(p_, kept);
+      start_taking();
       for (std::uint32_t k : kept) {
         take_records(k);
         in.add(pair_records, wall_records, large_records,
@@ -508,7 +531,7 @@ void Engine::migrate_grains() {
   // Each rank sends its grains in their order, and they are read rank by rank.
   if (!std::is_sorted(global.begin(), global.end()))
     throw std::logic_error("migrate_grains: the grains did not arrive in the global order");
-  arrived.append(p_.subset(large_particle_indices()));  // the large particles stay
+  arrived.append(p_, large_particle_indices());  // the large particles stay
   p_ = std::move(arrived);
   grain_count_ = n;
   for (std::size_t q = 0; q < large_lists_.size(); ++q)
@@ -517,16 +540,15 @@ void Engine::migrate_grains() {
   activity_.awake = std::move(awake);
 
   // The contact history as the old lists the rebuild carries it from (indices: the order now).
-  std::unordered_map<std::int64_t, std::uint32_t> index_of_id;
-  index_of_id.reserve(n);
-  for (std::uint32_t k = 0; k < n; ++k) index_of_id.emplace(p_.id[k], k);
+  // A record names its partner by the old global index, which `global` holds in order.
   GrainPairList old;
   for (std::size_t q = 0; q < in.pairs.size(); ++q) {
     const PairRecord& record = in.pairs[q];
-    const auto partner = index_of_id.find(record.partner);
-    if (partner == index_of_id.end()) continue;  // not held here: no pair here can need it
+    const auto partner = std::lower_bound(global.begin(), global.end(), record.partner);
+    if (partner == global.end() || *partner != record.partner)
+      continue;  // not held here: no pair here can need it
     old.owner.push_back(in.pair_holder[q]);
-    old.partner.push_back(partner->second);
+    old.partner.push_back(static_cast<std::uint32_t>(partner - global.begin()));
     old.shear.push_back(record.shear);
     if (rolling) old.rolling.push_back(record.rolling);
     old.force.push_back(record.force);
@@ -648,12 +670,31 @@ void Engine::update_ghosts() {
   }
 }
 
-void Engine::reduce_drift_bounds() {
-  std::array<double, 3> bounds{bounds_.grain_drift, bounds_.drift, bounds_.speed};
-  decomposition_.timed([&] { decomposition_.comm->max(bounds); });
+void Engine::reduce_drift_bounds(bool with_acceleration) {
+  std::array<double, 4> bounds{bounds_.grain_drift, bounds_.drift, bounds_.speed,
+                               bounds_.acceleration};
+  decomposition_.timed([&] {
+    decomposition_.comm->max(std::span<double>(bounds).first(with_acceleration ? 4 : 3));
+  });
   bounds_.grain_drift = bounds[0];
   bounds_.drift = bounds[1];
   bounds_.speed = bounds[2];
+  bounds_.acceleration = bounds[3];
+}
+
+void Engine::reduce_acceleration_bound() {
+  decomposition_.timed(
+      [&] { bounds_.acceleration = decomposition_.comm->max(bounds_.acceleration); });
+}
+
+std::pair<std::uint32_t, std::uint32_t> Engine::unsent_grains() const {
+  const Decomposition& d = decomposition_;
+  std::uint32_t begin = d.owned_begin, end = d.owned_end;
+  for (const Decomposition::Neighbor& nb : d.neighbors) {
+    if (nb.send_begin <= begin) begin = std::max(begin, nb.send_end);
+    if (nb.send_end >= end) end = std::min(end, nb.send_begin);
+  }
+  return begin < end ? std::pair{begin, end} : std::pair{d.owned_end, d.owned_end};
 }
 
 namespace {
@@ -746,7 +787,6 @@ std::optional<Engine> Engine::assembled() const {
     return whole;
   }
   const bool rolling = settings_.rolling == RollingModel::epsd;
-  const double acceleration = d.comm->max(bounds_.acceleration);
   std::string mine;
   ByteWriter w(mine);
   w.value<std::uint64_t>(d.owned_end - d.owned_begin);
@@ -787,8 +827,7 @@ std::optional<Engine> Engine::assembled() const {
   whole.bounds_.grain_drift = bounds_.grain_drift;
   whole.bounds_.drift = bounds_.drift;
   whole.bounds_.speed = bounds_.speed;
-  // A ghost's acceleration is its owner's to count: each rank's maximum is over its owned grains.
-  whole.bounds_.acceleration = acceleration;
+  whole.bounds_.acceleration = bounds_.acceleration;  // a maximum over the ranks already
   whole.classified_at_ = classified_at_;
   whole.classified_ = classified_;
   whole.classifications_ = classifications_;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include "gdrag/core/error.hpp"
 #include "gdrag/dem/contact_models.hpp"
@@ -143,21 +144,29 @@ void Engine::advance_to_forces(bool close_grains) {
   // The large particles move first: they do not depend on the grains' drift, and the bound
   // for the grains' lists needs their new positions.
   drift_large();
-  // When no list can go stale in this step's drift, one process drifts the grains inside the
-  // pair pass. Spread over ranks they drift before it (the ghosts are updated between the drift
-  // and the forces), and so they do when the pass is not allowed to. Adaptive activity is
-  // decided at the same point of the step either way: before the drift when the lists fit it,
-  // after the drift (and a rebuild) when they may not. So the bits are the same whichever way.
+  // When no list can go stale in this step's drift, the grains drift inside the pair pass, each
+  // block just before its pairs are needed. Spread over ranks, the owned grains that neighbors
+  // hold as ghosts drift before the pass, and their ghosts are updated between. Adaptive
+  // activity is decided at the same point of the step either way: before the drift when the
+  // lists fit it, after the drift (and a rebuild) when they may not. So the bits are the same
+  // whichever way, and every rank decides alike (the bounds are maxima over the ranks).
   const bool fits = drift_fits_lists();
-  const bool drift_in_pass = fits && drift_in_pair_pass_allowed_ && !distributed();
+  const bool drift_in_pass = fits && drift_in_pair_pass_allowed_;
   time_ += settings_.dt;
   ++steps_;
   if (fits) update_activity();
-  if (drift_in_pass)
+  DriftInPass drift{drift_in_pass, close_grains, 0, grain_count_, 0.0, 0.0};
+  if (drift_in_pass) {
     ++drifts_in_pair_pass_;
-  else
+    if (distributed()) {
+      std::tie(drift.begin, drift.end) = unsent_grains();
+      std::tie(drift.farthest_squared, drift.fastest_squared) =
+          drift_owned_grains(close_grains, drift.begin, drift.end);
+    }
+  } else {
     kick_and_drift(close_grains);
-  if (distributed()) reduce_drift_bounds();
+    if (distributed()) reduce_drift_bounds(false);  // they decide the rebuild
+  }
   if (!drift_in_pass && 2 * bounds_.grain_drift > settings_.skin) {
     rebuild();
   } else {
@@ -175,7 +184,7 @@ void Engine::advance_to_forces(bool close_grains) {
       balance_threads();
   }
   if (!fits) update_activity();
-  compute_forces(true, {drift_in_pass, close_grains});
+  compute_forces(true, drift);
   kick_large();
 }
 
@@ -189,10 +198,13 @@ void Engine::compute_forces(bool advance_springs, DriftInPass drift) {
   large_particle_pass(advance_springs, steepest);
   bounds_.acceleration = std::sqrt(steepest);
   // Over the owned grains of all ranks, so that every rank decides alike whether the next drift
-  // fits the lists: only adaptive activity depends on it when spread (see advance_to_forces).
-  if (distributed() && settings_.activity.adaptive())
-    decomposition_.timed(
-        [&] { bounds_.acceleration = decomposition_.comm->max(bounds_.acceleration); });
+  // fits the lists (with the drift's bounds when the pass drifted).
+  if (distributed()) {
+    if (drift.wanted)
+      reduce_drift_bounds(true);
+    else
+      reduce_acceleration_bound();
+  }
 }
 
 // When this step's drift cannot call for a rebuild or a large particle's refresh, the lists

@@ -228,8 +228,9 @@ class Engine {
   // distribute() of an engine that has its lists: each rank keeps its slab's piece of them.
   void keep_own_slab();
   void update_ghosts();
-  // The drift bounds as maxima over all ranks.
-  void reduce_drift_bounds();
+  // The drift bounds as maxima over all ranks (with the acceleration's, or that alone).
+  void reduce_drift_bounds(bool with_acceleration);
+  void reduce_acceleration_bound();
   // One step up to the forces at its end; the closing half kick is done for the large particles
   // only. close_grains: first give the grains the previous step's closing half kick.
   void advance_to_forces(bool close_grains);
@@ -270,6 +271,13 @@ class Engine {
 
   // Integration (integration.cpp): velocity Verlet, the grains block by block.
   void kick_and_drift(bool close_grains);
+  // The kick and drift of the owned grains outside [skip_begin, skip_end), block by block in
+  // threads; the squared maxima of their displacement since the last rebuild and of their speed.
+  std::pair<double, double> drift_owned_grains(bool close_grains, std::uint32_t skip_begin,
+                                               std::uint32_t skip_end);
+  // Spread over ranks: the owned grains that no neighbor holds as ghosts, [begin, end) (empty
+  // when every owned grain is some neighbor's ghost).
+  std::pair<std::uint32_t, std::uint32_t> unsent_grains() const;
   // The kick and drift of grains [begin, end) (with the closing kick of the step before when
   // close_grains); raises the running maxima of displacement² and speed².
   void drift_grains(std::uint32_t begin, std::uint32_t end, bool close_grains,
@@ -286,6 +294,11 @@ class Engine {
   struct DriftInPass {  // {} (no drift) by default
     bool wanted;
     bool close_grains;
+    // The grains the pass drifts, [begin, end) (spread: the owned grains that no neighbor holds
+    // as ghosts, the others drifted before it), and the squared maxima of displacement and
+    // speed of those drifted before.
+    std::uint32_t begin, end;
+    double farthest_squared, fastest_squared;
   };
   void compute_forces(bool advance_springs = true, DriftInPass drift = {});
   // |F|²/m² of grain k from the forces now.

@@ -42,6 +42,12 @@ inline void Engine::close_grain(std::uint32_t k) {
 // as two passes, in one). Keeps track of how far grains have moved since the last rebuild and
 // of how fast they go.
 void Engine::kick_and_drift(bool close_grains) {
+  const auto [farthest, fastest] = drift_owned_grains(close_grains, owned_end(), owned_end());
+  bounds_.record_drift({farthest}, {fastest});
+}
+
+std::pair<double, double> Engine::drift_owned_grains(bool close_grains, std::uint32_t skip_begin,
+                                                     std::uint32_t skip_end) {
   const int threads = threads_for(grain_count_);
   std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0);  // squared, per thread
   for_grain_blocks([&](int thread, std::uint32_t b) {
@@ -50,9 +56,12 @@ void Engine::kick_and_drift(bool close_grains) {
     // Ghosts (spread over ranks) move with their owners' updates, not here.
     const std::uint32_t begin = std::max(blocks_.begin(b), owned_begin());
     const std::uint32_t end = std::min(blocks_.end(b), owned_end());
-    if (begin < end) drift_grains(begin, end, close_grains, farthest[thread], fastest[thread]);
+    for (const auto [from, to] :
+         {std::pair{begin, std::min(end, skip_begin)}, std::pair{std::max(begin, skip_end), end}})
+      if (from < to) drift_grains(from, to, close_grains, farthest[thread], fastest[thread]);
   });
-  bounds_.record_drift(farthest, fastest);
+  return {*std::max_element(farthest.begin(), farthest.end()),
+          *std::max_element(fastest.begin(), fastest.end())};
 }
 
 void Engine::drift_grains(std::uint32_t begin, std::uint32_t end, bool close_grains,

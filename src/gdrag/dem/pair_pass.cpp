@@ -112,12 +112,15 @@ void Engine::grain_pair_forces(const Model& model, bool advance_springs, DriftIn
   const int threads = blocks_.threads();
   carry_.resize(blocks_.count());
   held_.resize(threads);
-  // Per thread, squared: displacement, speed, acceleration.
-  std::vector<double> farthest(threads, 0.0), fastest(threads, 0.0), steepest_of(threads, 0.0);
+  // Per thread, squared: displacement, speed (from those drifted before the pass), acceleration.
+  std::vector<double> farthest(threads, drift.farthest_squared),
+      fastest(threads, drift.fastest_squared), steepest_of(threads, 0.0);
   auto prepare_block = [&](int t, std::uint32_t b) {
     if (layout_.is_dormant(b)) return;  // nothing in it moves
-    if (drift.wanted)
-      drift_grains(blocks_.begin(b), blocks_.end(b), drift.close_grains, farthest[t], fastest[t]);
+    const std::uint32_t from = std::max(blocks_.begin(b), drift.begin);
+    const std::uint32_t to = std::min(blocks_.end(b), drift.end);
+    if (drift.wanted && from < to)
+      drift_grains(from, to, drift.close_grains, farthest[t], fastest[t]);
     start_block_forces(b);
   };
   for_each_block(threads, [&](int t) {

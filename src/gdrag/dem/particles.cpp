@@ -62,6 +62,16 @@ ParticleStore ParticleStore::subset(const std::vector<std::uint32_t>& order) con
   return kept;
 }
 
+void ParticleStore::append(const ParticleStore& other, const std::vector<std::uint32_t>& order) {
+  for_each_array(
+      [&](auto& values, const auto& more) {
+        const std::size_t start = values.size();
+        values.resize(start + order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) values[start + k] = more[order[k]];
+      },
+      *this, other);
+}
+
 void ParticleStore::append(const ParticleStore& other) {
   for_each_array(
       [](auto& values, const auto& more) { values.insert(values.end(), more.begin(), more.end()); },

@@ -35,6 +35,9 @@ struct ParticleStore {
   ParticleStore subset(const std::vector<std::uint32_t>& order) const;
   // Appends every particle of `other`, as it is.
   void append(const ParticleStore& other);
+  // Appends the particles order[0], order[1], … of `other` (append(other.subset(order)) without
+  // the copy in between).
+  void append(const ParticleStore& other, const std::vector<std::uint32_t>& order);
 
   // f(array of `store`, the same array of each of `others`…) for every per-particle array, in
   // one fixed order: whatever goes over all of a particle's state (reordering, copying,
