@@ -148,17 +148,21 @@ void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
   std::vector<std::uint32_t> woken;
   for (std::uint32_t k : visited) {
     seen[k] = 0;
-    if (!activity_.frozen(k) || k < owned_begin() || k >= owned_end()) continue;
+    if (!activity_.frozen(k) || !owns(k)) continue;
     wake(k);
     --frozen_grains_;
     woken.push_back(k);
   }
-  std::vector<std::uint8_t> swept_before;
+  // The ghosts: [0, owned_begin()) and [owned_end(), grain_count_).
+  auto for_each_ghost = [&](auto&& visit) {
+    for (std::uint32_t k = 0; k < owned_begin(); ++k) visit(k);
+    for (std::uint32_t k = owned_end(); k < grain_count_; ++k) visit(k);
+  };
   if (spread) {
     std::vector<std::uint32_t> frozen_ghosts;
-    for (std::uint32_t k = 0; k < grain_count_; ++k)
-      if ((k < owned_begin() || k >= owned_end()) && activity_.frozen(k))
-        frozen_ghosts.push_back(k);
+    for_each_ghost([&](std::uint32_t k) {
+      if (activity_.frozen(k)) frozen_ghosts.push_back(k);
+    });
     copy_to_ghosts(decomposition_, activity_.awake);
     for (std::uint32_t k : frozen_ghosts)
       if (!activity_.frozen(k)) woken.push_back(k);
@@ -173,10 +177,13 @@ void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
     for_each_neighbor(k, [&](std::uint32_t n) { affected.push_back(blocks_.block_of(n)); });
   }
   if (spread) {  // a ghost's row is swept as its owner sweeps it (which holds all its partners)
-    swept_before = layout_.swept;
+    std::vector<std::uint8_t> before;
+    for_each_ghost([&](std::uint32_t k) { before.push_back(layout_.swept[k]); });
     copy_to_ghosts(decomposition_, layout_.swept);
-    for (std::uint32_t k = 0; k < grain_count_; ++k)
-      if (layout_.swept[k] != swept_before[k]) affected.push_back(blocks_.block_of(k));
+    std::size_t g = 0;
+    for_each_ghost([&](std::uint32_t k) {
+      if (layout_.swept[k] != before[g++]) affected.push_back(blocks_.block_of(k));
+    });
   }
   std::sort(affected.begin(), affected.end());
   affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
@@ -191,14 +198,15 @@ void Engine::wake_around(const std::vector<std::uint32_t>& seeds) {
 void Engine::hand_reached_ghosts_to_owners(std::vector<std::uint32_t>& layer) {
   std::vector<std::uint8_t> reached(grain_count_, 0);
   for (std::uint32_t k : layer)
-    if (k < owned_begin() || k >= owned_end()) reached[k] = 1;
+    if (!owns(k)) reached[k] = 1;
   or_into_owners(decomposition_, reached);
   std::vector<std::uint8_t>& seen = layout_.seen;
-  for (std::uint32_t k = owned_begin(); k < owned_end(); ++k)
-    if (reached[k] && !seen[k]) {
-      seen[k] = 1;
-      layer.push_back(k);
-    }
+  for (const Decomposition::Neighbor& nb : decomposition_.neighbors)  // what it sends as ghosts
+    for (std::uint32_t k = nb.send_begin; k < nb.send_end; ++k)
+      if (reached[k] && !seen[k]) {
+        seen[k] = 1;
+        layer.push_back(k);
+      }
 }
 
 // Mobile: faster than the quiet speed, or in a large particle's list. The marks spread over the
@@ -301,8 +309,7 @@ void Engine::lay_out_block(std::uint32_t b) {
   bool reached = false;
   for (std::uint32_t i = blocks_.begin(b); i < blocks_.end(b); ++i) {
     const bool swept = layout_.swept[i];
-    const bool owned = i >= owned_begin() && i < owned_end();
-    if (!activity_.frozen(i) && owned) {  // a ghost's frontier is its owner's to watch
+    if (!activity_.frozen(i) && owns(i)) {  // a ghost's frontier is its owner's to watch
       bool by_frozen = false;
       for_each_neighbor(i, [&](std::uint32_t n) { by_frozen |= activity_.frozen(n); });
       if (by_frozen) out.frontier.push_back(i);

@@ -85,11 +85,12 @@ struct HeldRecords {
 };
 
 // The entries of grains in lists sorted by grain, as records, for grains asked in increasing
-// order (each list is walked once).
+// order (each list is walked once, until rewind()).
 class ListRecords {
  public:
   explicit ListRecords(std::vector<const ContactList*> lists)
       : lists_(std::move(lists)), at_(lists_.size(), 0) {}
+  void rewind() { std::fill(at_.begin(), at_.end(), 0); }
   void of(std::uint32_t k, std::vector<WallRecord>& records) {
     records.clear();
     for (std::size_t l = 0; l < lists_.size(); ++l) {
@@ -445,11 +446,7 @@ void Engine::migrate_grains() {
   for (const LargeList& list : large_lists_) large_before.push_back(&list);
   // The contacts of grain k's pair row, its walls and its large particles; the grains are
   // taken in increasing order (twice: those sent, then those kept).
-  std::optional<ListRecords> walls_of, large_of;
-  auto start_taking = [&] {
-    walls_of.emplace(walls_before);
-    large_of.emplace(large_before);
-  };
+  ListRecords walls_of(walls_before), large_of(large_before);
   auto take_records = [&](std::uint32_t k) {
     pair_records.clear();
     for (std::uint32_t q = pairs_.row_start[k]; q < pairs_.row_start[k + 1]; ++q)
@@ -457,8 +454,8 @@ void Engine::migrate_grains() {
         pair_records.push_back({d.global_index[pairs_.partner[q]], pairs_.shear[q],
                                 rolling ? pairs_.rolling[q] : Vec3::Zero(), pairs_.force[q],
                                 pairs_.overlap[q]});
-    walls_of->of(k, wall_records);
-    large_of->of(k, large_records);
+    walls_of.of(k, wall_records);
+    large_of.of(k, large_records);
   };
   auto pack = [&](std::string& bytes, std::uint32_t k) {
     ByteWriter w(bytes);
@@ -476,7 +473,6 @@ void Engine::migrate_grains() {
   std::vector<GrainActivity::Flag> awake;
   HeldRecords in;
   std::vector<std::uint32_t> kept;  // the owned grains that stay here, in order
-  start_taking();
   for (std::uint32_t k = d.owned_begin; k < d.owned_end; ++k) {
     const int owner = d.owner_of(plane[k]);
     std::array<int, 3> to{owner, -1, -1};
@@ -506,7 +502,8 @@ void Engine::migrate_grains() {
   for (int r = 0; r < ranks; ++r) {
     if (r == me) {
       arrived.append(p_, kept);
-      start_taking();
+      walls_of.rewind();
+      large_of.rewind();
       for (std::uint32_t k : kept) {
         take_records(k);
         in.add(pair_records, wall_records, large_records,

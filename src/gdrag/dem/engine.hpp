@@ -132,6 +132,7 @@ class Engine {
   std::uint32_t owned_end() const {
     return distributed() ? decomposition_.owned_end : grain_count_;
   }
+  bool owns(std::uint32_t grain) const { return grain >= owned_begin() && grain < owned_end(); }
   const Decomposition& decomposition() const { return decomposition_; }
   // Whether this rank is the one that writes the run's files (rank 0; one process always).
   bool writes_files() const { return !distributed() || decomposition_.comm->root(); }

@@ -53,12 +53,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
 
 ParticleStore ParticleStore::subset(const std::vector<std::uint32_t>& order) const {
   ParticleStore kept;
-  for_each_array(
-      [&](auto& picked, const auto& values) {
-        picked.resize(order.size());
-        for (std::size_t k = 0; k < order.size(); ++k) picked[k] = values[order[k]];
-      },
-      kept, *this);
+  kept.append(*this, order);
   return kept;
 }
 
